@@ -1,0 +1,65 @@
+//! Reading and writing results: the solution file (PROBLEM.md §7) and the trajectory CSV.
+
+pub mod solution;
+
+pub use solution::{
+    ModeName, ParamsRecord, SOLUTION_FORMAT, SolutionFile, SolverRecord, WeightsRecord,
+};
+
+use std::path::{Path, PathBuf};
+
+use thiserror::Error;
+
+/// A failure to read, parse, validate or write a result file.
+#[derive(Debug, Error)]
+pub enum IoError {
+    /// The file could not be read.
+    #[error("cannot read {path}: {source}")]
+    Read {
+        /// The file.
+        path: PathBuf,
+        /// The cause.
+        source: std::io::Error,
+    },
+    /// The file could not be written.
+    #[error("cannot write {path}: {source}")]
+    Write {
+        /// The file.
+        path: PathBuf,
+        /// The cause.
+        source: std::io::Error,
+    },
+    /// The file is not valid JSON of the expected shape.
+    #[error("cannot parse {path}: {source}")]
+    Parse {
+        /// The file.
+        path: PathBuf,
+        /// The cause.
+        source: serde_json::Error,
+    },
+    /// A field has a value the format does not allow.
+    #[error("invalid field `{field}`: {reason}")]
+    Invalid {
+        /// The offending field.
+        field: String,
+        /// Why it is invalid.
+        reason: String,
+    },
+}
+
+/// Writes `text` to `path`, creating the parent directories.
+pub fn write_text(path: &Path, text: &str) -> Result<(), IoError> {
+    write_bytes(path, text.as_bytes())
+}
+
+/// Writes `bytes` to `path`, creating the parent directories.
+pub fn write_bytes(path: &Path, bytes: &[u8]) -> Result<(), IoError> {
+    let wrap = |source| IoError::Write {
+        path: path.to_path_buf(),
+        source,
+    };
+    if let Some(parent) = path.parent().filter(|p| !p.as_os_str().is_empty()) {
+        std::fs::create_dir_all(parent).map_err(wrap)?;
+    }
+    std::fs::write(path, bytes).map_err(wrap)
+}

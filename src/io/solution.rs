@@ -1,0 +1,205 @@
+//! The solution file of PROBLEM.md §7 (`format: "hopper-solution/1"`).
+//!
+//! One JSON object per solved (or simulated) task. State rows are
+//! `[x, y, θ1, θ2, ẋ, ẏ, θ̇1, θ̇2]` in m, rad, m/s and rad/s; control rows `[τ1, τ2]` in N·m;
+//! contact-force rows `[λx, λy]` in N (the ground's force on the foot, world frame). `modes`,
+//! `x` and `reference` have one row per knot, `u` and `lambda` one per step.
+
+use std::collections::BTreeMap;
+use std::path::Path;
+
+use serde::{Deserialize, Serialize};
+
+use crate::io::IoError;
+
+/// The value of the `format` field this version writes and reads.
+pub const SOLUTION_FORMAT: &str = "hopper-solution/1";
+
+/// A knot's contact mode.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ModeName {
+    /// Foot pinned to the ground.
+    Stance,
+    /// Foot free, no contact force.
+    Flight,
+}
+
+/// Model parameters as written in the file (SI units).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ParamsRecord {
+    /// Mass of link 1 (lower, with the foot), kg.
+    pub m1: f64,
+    /// Mass of link 2 (upper), kg.
+    pub m2: f64,
+    /// Length of link 1, m.
+    pub l1: f64,
+    /// Length of link 2, m.
+    pub l2: f64,
+    /// Inertia of link 1 about its centre of mass, kg·m².
+    #[serde(rename = "I1")]
+    pub i1: f64,
+    /// Inertia of link 2 about its centre of mass, kg·m².
+    #[serde(rename = "I2")]
+    pub i2: f64,
+    /// Gravity along −y, m/s².
+    pub g: f64,
+    /// Time step, s.
+    pub h: f64,
+    /// Actuation model name (`"seed"` is PROBLEM.md §1's B).
+    pub actuation: String,
+}
+
+/// Diagonals of the cost weights Q, R and Q_N.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct WeightsRecord {
+    /// Diagonal of the running state weight Q (8).
+    #[serde(rename = "Q")]
+    pub q: Vec<f64>,
+    /// Diagonal of the control weight R (2).
+    #[serde(rename = "R")]
+    pub r: Vec<f64>,
+    /// Diagonal of the terminal state weight Q_N (8).
+    #[serde(rename = "QN")]
+    pub qn: Vec<f64>,
+}
+
+/// How the trajectory was obtained and how good it is.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SolverRecord {
+    /// Backend name: `native-ipm`, `ipopt` or `simulator`.
+    pub name: String,
+    /// `converged`, `max_iterations`, `infeasible`, `numerical_failure`, or `simulated`.
+    pub status: String,
+    /// Iterations taken (Newton iterations summed over steps for the simulator).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub iterations: Option<usize>,
+    /// Wall time of the solve, s.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub solve_seconds: Option<f64>,
+    /// Objective value of PROBLEM.md §4 at the trajectory.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub cost: Option<f64>,
+    /// Largest |residual| of the §2 dynamics, contact and boundary constraints.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_constraint_violation: Option<f64>,
+    /// ‖∇f + Jᵀy − z‖∞ at the final iterate.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub dual_infeasibility: Option<f64>,
+}
+
+/// A whole solution file. Unknown fields of newer writers are kept in `extra`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SolutionFile {
+    /// Always [`SOLUTION_FORMAT`].
+    pub format: String,
+    /// Task name (`dynamics`, `vertical-hop`, …).
+    pub task: String,
+    /// Model parameters.
+    pub params: ParamsRecord,
+    /// Mode of every knot (N).
+    pub modes: Vec<ModeName>,
+    /// States at every knot (N × 8).
+    pub x: Vec<[f64; 8]>,
+    /// Controls of every step (N−1 × 2), N·m.
+    pub u: Vec<[f64; 2]>,
+    /// Contact forces of every step (N−1 × 2), N.
+    pub lambda: Vec<[f64; 2]>,
+    /// Reference trajectory (N × 8).
+    pub reference: Vec<[f64; 8]>,
+    /// Initial state.
+    pub x_init: [f64; 8],
+    /// Goal state, `null` where the task has none.
+    pub x_goal: Option<[f64; 8]>,
+    /// Cost weights.
+    pub weights: WeightsRecord,
+    /// Solver record.
+    pub solver: SolverRecord,
+    /// Task options beyond the paper (`foot_clearance`, `unilateral`, …), where any is set.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub options: Option<BTreeMap<String, serde_json::Value>>,
+    /// Fields this version does not know, kept as read.
+    #[serde(flatten)]
+    pub extra: BTreeMap<String, serde_json::Value>,
+}
+
+impl SolutionFile {
+    /// Checks the shapes and values that the format requires: format tag, N ≥ 2 knots,
+    /// N−1 steps, finite numbers.
+    pub fn validate(&self) -> Result<(), IoError> {
+        let bad = |field: &str, reason: String| IoError::Invalid {
+            field: field.to_string(),
+            reason,
+        };
+        if self.format != SOLUTION_FORMAT {
+            return Err(bad(
+                "format",
+                format!("expected \"{SOLUTION_FORMAT}\", found \"{}\"", self.format),
+            ));
+        }
+        let n = self.modes.len();
+        if n < 2 {
+            return Err(bad("modes", format!("need at least 2 knots, found {n}")));
+        }
+        for (field, len, want) in [
+            ("x", self.x.len(), n),
+            ("reference", self.reference.len(), n),
+            ("u", self.u.len(), n - 1),
+            ("lambda", self.lambda.len(), n - 1),
+        ] {
+            if len != want {
+                return Err(bad(field, format!("expected {want} rows, found {len}")));
+            }
+        }
+        let rows8 = [("x", &self.x), ("reference", &self.reference)];
+        for (field, rows) in rows8 {
+            if let Some(k) = rows.iter().position(|r| r.iter().any(|v| !v.is_finite())) {
+                return Err(bad(field, format!("row {k} has a non-finite value")));
+            }
+        }
+        let rows2 = [("u", &self.u), ("lambda", &self.lambda)];
+        for (field, rows) in rows2 {
+            if let Some(k) = rows.iter().position(|r| r.iter().any(|v| !v.is_finite())) {
+                return Err(bad(field, format!("row {k} has a non-finite value")));
+            }
+        }
+        if self.x_init.iter().any(|v| !v.is_finite()) {
+            return Err(bad("x_init", "has a non-finite value".into()));
+        }
+        Ok(())
+    }
+
+    /// Reads and validates a solution file.
+    pub fn read(path: &Path) -> Result<Self, IoError> {
+        let text = std::fs::read_to_string(path).map_err(|source| IoError::Read {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        let file: SolutionFile =
+            serde_json::from_str(&text).map_err(|source| IoError::Parse {
+                path: path.to_path_buf(),
+                source,
+            })?;
+        file.validate()?;
+        Ok(file)
+    }
+
+    /// Writes the file as pretty JSON, creating parent directories.
+    pub fn write(&self, path: &Path) -> Result<(), IoError> {
+        let text = serde_json::to_string_pretty(self).map_err(|source| IoError::Parse {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        super::write_text(path, &text)
+    }
+
+    /// Number of knots N.
+    pub fn num_knots(&self) -> usize {
+        self.modes.len()
+    }
+
+    /// Time of knot k in seconds (k·h).
+    pub fn time(&self, k: usize) -> f64 {
+        k as f64 * self.params.h
+    }
+}

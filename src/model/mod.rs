@@ -1,0 +1,1 @@
+//! The planar RR leg model (in progress).

@@ -1,0 +1,1 @@
+//! Trajectory optimization problems (in progress).

@@ -1,0 +1,1 @@
+//! The implicit-Euler hybrid simulator (in progress).

@@ -1,0 +1,1 @@
+//! IPOPT backend (in progress).
