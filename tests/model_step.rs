@@ -2,7 +2,9 @@
 //! central finite differences at random points, and their sparsity patterns.
 
 use hopper::model::contact::{pin_jacobian, pin_residual, pin_weighted_hessian};
-use hopper::model::step::{ImplicitEuler, STEP_VARS, StepPoint, Transcription, var};
+use hopper::model::step::{
+    ImplicitEuler, STEP_VARS, StepPoint, Transcription, jacobian_pattern, var,
+};
 use hopper::model::{Actuation, Control, Force, Params, State};
 use nalgebra::{SVector, Vector2};
 use proptest::prelude::*;
@@ -43,6 +45,7 @@ proptest! {
         let scheme = ImplicitEuler::new(&p, Actuation::Seed);
         let (x, x1, u, l) = split(&z);
         let jac = scheme.jacobian(&StepPoint { x: &x, x_next: &x1, u: &u, lambda: &l });
+        let pattern = jacobian_pattern(&Actuation::Seed.input_matrix());
         for j in 0..STEP_VARS {
             let mut zp = z;
             let mut zm = z;
@@ -51,6 +54,9 @@ proptest! {
             let fd = (residual(&scheme, &zp) - residual(&scheme, &zm)) / (2.0 * EPS);
             for i in 0..8 {
                 prop_assert!((fd[i] - jac[(i, j)]).abs() < 1e-7, "∂r{i}/∂z{j}: fd {} exact {}", fd[i], jac[(i, j)]);
+                if !pattern.contains(&(i, j)) {
+                    prop_assert!(fd[i].abs() < 1e-9 && jac[(i, j)] == 0.0, "({i},{j}) outside the pattern is nonzero");
+                }
             }
         }
     }

@@ -11,19 +11,13 @@ use std::path::Path;
 use serde::{Deserialize, Serialize};
 
 use crate::io::IoError;
+use crate::model::contact::Mode;
 
 /// The value of the `format` field this version writes and reads.
 pub const SOLUTION_FORMAT: &str = "hopper-solution/1";
 
-/// A knot's contact mode.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum ModeName {
-    /// Foot pinned to the ground.
-    Stance,
-    /// Foot free, no contact force.
-    Flight,
-}
+/// A knot's contact mode (the model's [`Mode`], under the name the file format uses).
+pub type ModeName = Mode;
 
 /// Model parameters as written in the file (SI units).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

@@ -9,10 +9,32 @@
 //! in metres. Derivatives are with respect to the step variables of [`crate::model::step`].
 
 use nalgebra::{SMatrix, Vector2};
+use serde::{Deserialize, Serialize};
 
 use crate::model::Params;
 use crate::model::dynamics::State;
 use crate::model::step::{STEP_VARS, var};
+
+/// The contact mode of a knot. A step's contact conditions are decided by the mode of the
+/// knot it arrives at.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Mode {
+    /// Foot pinned to the ground; the contact force is whatever holds it.
+    Stance,
+    /// Foot free; no contact force.
+    Flight,
+}
+
+impl Mode {
+    /// The name used in solution files and CSV (`stance`, `flight`).
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Mode::Stance => "stance",
+            Mode::Flight => "flight",
+        }
+    }
+}
 
 /// Jacobian of `[c_x, c_y]` with respect to the 20 step variables.
 pub type ContactJacobian = SMatrix<f64, 2, STEP_VARS>;

@@ -11,6 +11,7 @@ pub mod quantities;
 pub mod step;
 
 pub use actuation::{Actuation, InputMatrix};
+pub use contact::Mode;
 pub use dynamics::{Control, Force, State};
 pub use params::Params;
 

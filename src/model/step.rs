@@ -122,6 +122,29 @@ pub fn hessian_pattern() -> &'static [(usize, usize)] {
     &P
 }
 
+/// Positions `(row, col)` of the step Jacobian that [`ImplicitEuler`] may fill with nonzeros,
+/// for the input matrix `input` (its zero entries give structural zeros).
+pub fn jacobian_pattern(input: &InputMatrix) -> Vec<(usize, usize)> {
+    use var::*;
+    let mut pattern = Vec::with_capacity(72);
+    for i in 0..4 {
+        pattern.extend([(i, XK + i), (i, XK1 + i), (i, VK1 + i)]);
+    }
+    // Columns of v_k and v_{k+1} that each r_v row touches (M has M_xy = M_yx = 0, and C
+    // depends only on θ1, θ2, ω1, ω2).
+    let velocity_cols: [&[usize]; 4] = [&[0, 2, 3], &[1, 2, 3], &[0, 1, 2, 3], &[0, 1, 2, 3]];
+    let lambda_cols: [&[usize]; 4] = [&[0], &[1], &[0, 1], &[]];
+    for i in 0..4 {
+        let row = 4 + i;
+        pattern.extend(velocity_cols[i].iter().map(|&j| (row, VK + j)));
+        pattern.extend([(row, THETA1_NEXT), (row, THETA2_NEXT)]);
+        pattern.extend(velocity_cols[i].iter().map(|&j| (row, VK1 + j)));
+        pattern.extend((0..2).filter(|&j| input[(i, j)] != 0.0).map(|j| (row, U + j)));
+        pattern.extend(lambda_cols[i].iter().map(|&j| (row, LAMBDA + j)));
+    }
+    pattern
+}
+
 impl ImplicitEuler {
     /// The scheme for `params` (its time step `h`) and `actuation`.
     pub fn new(params: &Params, actuation: Actuation) -> Self {

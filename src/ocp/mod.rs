@@ -1,1 +1,31 @@
-//! Trajectory optimization problems (in progress).
+//! Trajectory optimization (PROBLEM.md §4): a [`Task`] — knots, modes, reference, weights,
+//! boundary conditions — and its transcription into a sparse NLP that implements
+//! [`crate::solver::Nlp`].
+
+mod constraints;
+pub mod cost;
+pub mod layout;
+pub mod problem;
+pub mod task;
+pub mod tasks;
+
+pub use problem::HopperNlp;
+pub use task::{Goal, Task, TaskOptions, Weights};
+
+use thiserror::Error;
+
+/// A task that cannot be transcribed.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum OcpError {
+    /// A field of the task is invalid.
+    #[error("invalid task field `{field}`: {reason}")]
+    InvalidTask {
+        /// The field.
+        field: String,
+        /// Why.
+        reason: String,
+    },
+    /// No built-in task has that name.
+    #[error("unknown task `{0}` (known: dynamics, vertical-hop, forward-hop, front-flip, back-flip)")]
+    UnknownTask(String),
+}

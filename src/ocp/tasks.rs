@@ -1,0 +1,219 @@
+//! The five tasks of the paper (PROBLEM.md §5) and their references.
+
+use std::f64::consts::{FRAC_PI_2, FRAC_PI_4, PI, TAU};
+
+use crate::model::{Actuation, Mode, Params, State};
+use crate::ocp::task::{Goal, Task, TaskOptions, Weights, component};
+
+/// Names of the built-in tasks, in the paper's order.
+pub const BUILTIN_TASKS: [&str; 5] = [
+    "dynamics",
+    "vertical-hop",
+    "forward-hop",
+    "front-flip",
+    "back-flip",
+];
+
+/// The initial state of the hops and flips: foot at the origin, knee bent towards −x,
+/// `[−½ sin(π/4), ½ cos(π/4), π/4, −π/4, 0, 0, 0, 0]`.
+pub fn standing_state() -> State {
+    State::from([
+        -0.5 * FRAC_PI_4.sin(),
+        0.5 * FRAC_PI_4.cos(),
+        FRAC_PI_4,
+        -FRAC_PI_4,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+    ])
+}
+
+/// The initial state of the pure-dynamics task: hanging from the pinned foot,
+/// `[−½ sin π, ½ cos π, π, π/2, 0, 0, 0, 0]`.
+pub fn hanging_state() -> State {
+    State::from([-0.5 * PI.sin(), 0.5 * PI.cos(), PI, FRAC_PI_2, 0.0, 0.0, 0.0, 0.0])
+}
+
+/// A stance–flight–stance maneuver: its schedule and the flight's shape.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Maneuver {
+    /// Knots in the first stance phase.
+    pub stance_before: usize,
+    /// Knots in the flight phase.
+    pub flight: usize,
+    /// Knots in the last stance phase.
+    pub stance_after: usize,
+    /// Height of the reference apex above the start, m.
+    pub apex: f64,
+    /// Horizontal distance travelled, m.
+    pub distance: f64,
+    /// Rotation of both links over the flight, rad (counter-clockwise positive).
+    pub rotation: f64,
+}
+
+impl Maneuver {
+    /// The mode schedule: stance, flight, stance.
+    pub fn modes(&self) -> Vec<Mode> {
+        let mut modes = vec![Mode::Stance; self.stance_before];
+        modes.extend(std::iter::repeat_n(Mode::Flight, self.flight));
+        modes.extend(std::iter::repeat_n(Mode::Stance, self.stance_after));
+        modes
+    }
+
+    /// The goal state: x_init shifted by the distance in x and rotated by the rotation.
+    pub fn goal_state(&self, x_init: &State) -> State {
+        let mut goal = *x_init;
+        goal[component::X] += self.distance;
+        goal[component::THETA1] += self.rotation;
+        goal[component::THETA2] += self.rotation;
+        goal
+    }
+
+    /// The reference of PROBLEM.md §5 at time step `h`.
+    pub fn reference(&self, x_init: &State, h: f64) -> Vec<State> {
+        use component::*;
+        let goal = self.goal_state(x_init);
+        let modes = self.modes();
+        let k0 = self.stance_before as f64 - 1.0;
+        let k1 = (self.stance_before + self.flight) as f64;
+        let span = (k1 - k0) * h;
+        let mut reference = Vec::with_capacity(modes.len());
+        for k in 0..modes.len() {
+            let row = if k < self.stance_before {
+                *x_init
+            } else if k < self.stance_before + self.flight {
+                let s = (k as f64 - k0) / (k1 - k0);
+                let mut r = *x_init;
+                r[X] += self.distance * s;
+                r[Y] += self.apex * 4.0 * s * (1.0 - s);
+                r[THETA1] += self.rotation * s;
+                r[THETA2] += self.rotation * s;
+                r[VX] = self.distance / span;
+                r[VY] = self.apex * 4.0 * (1.0 - 2.0 * s) / span;
+                r[OMEGA1] = self.rotation / span;
+                r[OMEGA2] = self.rotation / span;
+                r
+            } else {
+                goal
+            };
+            reference.push(row);
+        }
+        reference
+    }
+
+    /// The same maneuver with every phase `factor` times as many knots (and `h` divided by
+    /// `factor` where it is used), for scaling studies.
+    pub fn stretched(&self, factor: usize) -> Self {
+        Self {
+            stance_before: self.stance_before * factor,
+            flight: self.flight * factor,
+            stance_after: self.stance_after * factor,
+            ..*self
+        }
+    }
+
+    /// The task of this maneuver from the standing state with default weights.
+    pub fn task(&self, name: &str, description: &str, params: Params) -> Task {
+        let x_init = standing_state();
+        let modes = self.modes();
+        let goal = Goal::for_schedule(self.goal_state(&x_init), &modes);
+        Task {
+            name: name.to_string(),
+            description: description.to_string(),
+            params,
+            actuation: Actuation::Seed,
+            reference: self.reference(&x_init, params.h),
+            modes,
+            x_init,
+            goal: Some(goal),
+            weights: Weights::default(),
+            zero_controls: false,
+            options: TaskOptions::default(),
+        }
+    }
+}
+
+/// The maneuver of a built-in hop or flip, or `None` for `dynamics` and unknown names.
+pub fn maneuver(name: &str) -> Option<Maneuver> {
+    let hop = |apex, distance| Maneuver {
+        stance_before: 25,
+        flight: 25,
+        stance_after: 25,
+        apex,
+        distance,
+        rotation: 0.0,
+    };
+    let flip = |rotation| Maneuver {
+        stance_before: 30,
+        flight: 50,
+        stance_after: 20,
+        apex: 0.375,
+        distance: 0.0,
+        rotation,
+    };
+    match name {
+        "vertical-hop" => Some(hop(0.2, 0.0)),
+        "forward-hop" => Some(hop(0.1, 0.15)),
+        "front-flip" => Some(flip(-TAU)),
+        "back-flip" => Some(flip(TAU)),
+        _ => None,
+    }
+}
+
+/// One-line description of a built-in task.
+pub fn describe(name: &str) -> Option<&'static str> {
+    Some(match name {
+        "dynamics" => {
+            "70 stance knots, u = 0, hanging from the pinned foot: the optimum is the simulator's rollout"
+        }
+        "vertical-hop" => "75 knots (stance 0-24, flight 25-49, stance 50-74), apex 0.2 m, lands where it started",
+        "forward-hop" => "75 knots (stance 0-24, flight 25-49, stance 50-74), apex 0.1 m, lands 0.15 m ahead",
+        "front-flip" => "100 knots (stance 0-29, flight 30-79, stance 80-99), apex 0.375 m, rotation -2π",
+        "back-flip" => "100 knots (stance 0-29, flight 30-79, stance 80-99), apex 0.375 m, rotation +2π",
+        _ => return None,
+    })
+}
+
+/// The pure-dynamics task: 70 stance knots, zero controls, no goal, reference x_init.
+pub fn dynamics_task(params: Params) -> Task {
+    let x_init = hanging_state();
+    let n = 70;
+    Task {
+        name: "dynamics".into(),
+        description: describe("dynamics").unwrap_or_default().into(),
+        params,
+        actuation: Actuation::Seed,
+        modes: vec![Mode::Stance; n],
+        x_init,
+        goal: None,
+        reference: vec![x_init; n],
+        weights: Weights::default(),
+        zero_controls: true,
+        options: TaskOptions::default(),
+    }
+}
+
+/// A built-in task by name with default parameters, or `None` for an unknown name.
+pub fn builtin(name: &str) -> Option<Task> {
+    let params = Params::default();
+    if name == "dynamics" {
+        return Some(dynamics_task(params));
+    }
+    let m = maneuver(name)?;
+    Some(m.task(name, describe(name).unwrap_or_default(), params))
+}
+
+/// The vertical hop with every phase `factor` times as long in knots and `h` divided by
+/// `factor`, so that the motion is the same (75·factor knots).
+pub fn stretched_vertical_hop(factor: usize) -> Option<Task> {
+    let m = maneuver("vertical-hop")?.stretched(factor.max(1));
+    let params = Params::default().with_time_step(0.01 / factor.max(1) as f64);
+    let mut task = m.task(
+        &format!("vertical-hop-x{factor}"),
+        &format!("vertical hop stretched to {} knots", 75 * factor),
+        params,
+    );
+    task.name = format!("vertical-hop-x{factor}");
+    Some(task)
+}
