@@ -22,6 +22,7 @@
 pub mod io;
 pub mod model;
 pub mod ocp;
+pub mod pipeline;
 pub mod plot;
 pub mod sim;
 pub mod solver;

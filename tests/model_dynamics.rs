@@ -1,6 +1,8 @@
 //! The closed-form M(q) and C(q, q̇) against automatic differentiation of the Lagrangian
 //! written directly from PROBLEM.md §1, plus the basic properties of M.
 
+#![allow(clippy::needless_range_loop)]
+
 use approx::assert_relative_eq;
 use hopper::model::dynamics::{
     Coefficients, Trig, accelerations, bias, contact_generalized_force, mass_matrix,
@@ -30,8 +32,15 @@ fn lagrangian<D: DualNum<Primitive = f64> + Copy>(p: &Params, z: &SVector<D, 8>)
 }
 
 fn params_strategy() -> impl Strategy<Value = Params> {
-    (0.2..3.0f64, 0.2..3.0f64, 0.3..2.0f64, 0.3..2.0f64, 0.5..2.0f64, 0.5..2.0f64).prop_map(
-        |(m1, m2, l1, l2, f1, f2)| Params {
+    (
+        0.2..3.0f64,
+        0.2..3.0f64,
+        0.3..2.0f64,
+        0.3..2.0f64,
+        0.5..2.0f64,
+        0.5..2.0f64,
+    )
+        .prop_map(|(m1, m2, l1, l2, f1, f2)| Params {
             m1,
             m2,
             l1,
@@ -40,8 +49,7 @@ fn params_strategy() -> impl Strategy<Value = Params> {
             i2: f2 * m2 * l2 * l2 / 12.0,
             g: 9.81,
             h: 0.01,
-        },
-    )
+        })
 }
 
 fn state_strategy() -> impl Strategy<Value = State> {
@@ -141,6 +149,11 @@ fn invalid_parameters_are_named() {
         h: f64::NAN,
         ..Params::default()
     };
-    assert!(p.validate().expect_err("NaN step").to_string().contains("`h`"));
+    assert!(
+        p.validate()
+            .expect_err("NaN step")
+            .to_string()
+            .contains("`h`")
+    );
     assert!(Params::default().validate().is_ok());
 }

@@ -1,6 +1,8 @@
 //! Exact derivatives of the implicit-Euler step and of the contact conditions against
 //! central finite differences at random points, and their sparsity patterns.
 
+#![allow(clippy::needless_range_loop)]
+
 use hopper::model::contact::{pin_jacobian, pin_residual, pin_weighted_hessian};
 use hopper::model::step::{
     ImplicitEuler, STEP_VARS, StepPoint, Transcription, jacobian_pattern, var,
@@ -22,7 +24,12 @@ fn split(z: &Z) -> (State, State, Control, Force) {
 
 fn residual(scheme: &ImplicitEuler, z: &Z) -> State {
     let (x, x1, u, l) = split(z);
-    scheme.residual(&StepPoint { x: &x, x_next: &x1, u: &u, lambda: &l })
+    scheme.residual(&StepPoint {
+        x: &x,
+        x_next: &x1,
+        u: &u,
+        lambda: &l,
+    })
 }
 
 fn z_strategy() -> impl Strategy<Value = Z> {

@@ -2,6 +2,8 @@
 //! differences at random points, and their structures against every nonzero that finite
 //! differences find.
 
+#![allow(clippy::needless_range_loop)]
+
 use hopper::ocp::{HopperNlp, tasks};
 use hopper::solver::Nlp;
 use proptest::prelude::*;
@@ -28,7 +30,10 @@ fn check(nlp: &HopperNlp, w: &[f64], y: &[f64], sigma: f64) {
     nlp.jacobian_values(w, &mut jv).unwrap();
     let jac = densify(m, n, &js.rows, &js.cols, &jv);
     let hs = nlp.hessian_structure();
-    assert!(hs.rows.iter().zip(&hs.cols).all(|(r, c)| r >= c), "Hessian entries must be lower-triangle");
+    assert!(
+        hs.rows.iter().zip(&hs.cols).all(|(r, c)| r >= c),
+        "Hessian entries must be lower-triangle"
+    );
     let mut hv = vec![0.0; hs.len()];
     nlp.hessian_values(w, sigma, y, &mut hv).unwrap();
     let hess = densify(n, n, &hs.rows, &hs.cols, &hv);
@@ -60,12 +65,20 @@ fn check(nlp: &HopperNlp, w: &[f64], y: &[f64], sigma: f64) {
         wp[j] += EPS;
         wm[j] -= EPS;
         let fd_f = (nlp.objective(&wp).unwrap() - nlp.objective(&wm).unwrap()) / (2.0 * EPS);
-        assert!((fd_f - grad[j]).abs() < 1e-6 * (1.0 + grad[j].abs()), "gradient[{j}]: fd {fd_f} exact {}", grad[j]);
+        assert!(
+            (fd_f - grad[j]).abs() < 1e-6 * (1.0 + grad[j].abs()),
+            "gradient[{j}]: fd {fd_f} exact {}",
+            grad[j]
+        );
         nlp.constraints(&wp, &mut gp).unwrap();
         nlp.constraints(&wm, &mut gm).unwrap();
         for i in 0..m {
             let fd = (gp[i] - gm[i]) / (2.0 * EPS);
-            assert!((fd - jac[i][j]).abs() < 1e-6, "J[{i},{j}]: fd {fd} exact {}", jac[i][j]);
+            assert!(
+                (fd - jac[i][j]).abs() < 1e-6,
+                "J[{i},{j}]: fd {fd} exact {}",
+                jac[i][j]
+            );
             if fd.abs() > 1e-8 {
                 assert!(in_jac[i][j], "J[{i},{j}] = {fd} is not in the structure");
             }
@@ -76,7 +89,10 @@ fn check(nlp: &HopperNlp, w: &[f64], y: &[f64], sigma: f64) {
             let fd = (lp[i] - lm[i]) / (2.0 * EPS);
             let (r, c) = if i >= j { (i, j) } else { (j, i) };
             let exact = hess[r][c];
-            assert!((fd - exact).abs() < 1e-5 * (1.0 + exact.abs()), "H[{r},{c}]: fd {fd} exact {exact}");
+            assert!(
+                (fd - exact).abs() < 1e-5 * (1.0 + exact.abs()),
+                "H[{r},{c}]: fd {fd} exact {exact}"
+            );
             if fd.abs() > 1e-7 {
                 assert!(in_hess[r][c], "H[{r},{c}] = {fd} is not in the structure");
             }
@@ -87,7 +103,10 @@ fn check(nlp: &HopperNlp, w: &[f64], y: &[f64], sigma: f64) {
 fn random_points(nlp: &HopperNlp, cases: u32) {
     let n = nlp.num_variables();
     let m = nlp.num_constraints();
-    let mut runner = TestRunner::new(Config { cases, ..Config::default() });
+    let mut runner = TestRunner::new(Config {
+        cases,
+        ..Config::default()
+    });
     let mut start = vec![0.0; n];
     nlp.initial_point(&mut start);
     let strategy = (
@@ -147,7 +166,11 @@ fn every_builtin_task_transcribes_with_consistent_dimensions() {
         let knots = nlp.task().num_knots();
         assert_eq!(n, 12 * (knots - 1) + 8, "{name}");
         let goal_rows = nlp.task().goal.as_ref().map_or(0, |g| g.components.len());
-        let zero_u = if nlp.task().zero_controls { 2 * (knots - 1) } else { 0 };
+        let zero_u = if nlp.task().zero_controls {
+            2 * (knots - 1)
+        } else {
+            0
+        };
         assert_eq!(m, 8 + 10 * (knots - 1) + goal_rows + zero_u, "{name}");
         let js = nlp.jacobian_structure();
         assert!(js.rows.iter().all(|&r| r < m) && js.cols.iter().all(|&c| c < n));

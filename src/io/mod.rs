@@ -1,7 +1,10 @@
 //! Reading and writing results: the solution file (PROBLEM.md §7) and the trajectory CSV.
 
+pub mod csv;
+pub mod record;
 pub mod solution;
 
+pub use record::{Trajectory, solution_file, task_of, trajectory_of};
 pub use solution::{
     ModeName, ParamsRecord, SOLUTION_FORMAT, SolutionFile, SolverRecord, WeightsRecord,
 };

@@ -139,7 +139,11 @@ pub fn jacobian_pattern(input: &InputMatrix) -> Vec<(usize, usize)> {
         pattern.extend(velocity_cols[i].iter().map(|&j| (row, VK + j)));
         pattern.extend([(row, THETA1_NEXT), (row, THETA2_NEXT)]);
         pattern.extend(velocity_cols[i].iter().map(|&j| (row, VK1 + j)));
-        pattern.extend((0..2).filter(|&j| input[(i, j)] != 0.0).map(|j| (row, U + j)));
+        pattern.extend(
+            (0..2)
+                .filter(|&j| input[(i, j)] != 0.0)
+                .map(|j| (row, U + j)),
+        );
         pattern.extend(lambda_cols[i].iter().map(|&j| (row, LAMBDA + j)));
     }
     pattern
@@ -275,7 +279,8 @@ impl Transcription for ImplicitEuler {
             + y2 * (mb * c2 * w[0] + mb * s2 * w[1] - p * c12 * w[2])
             + h * (-yx * mb * s2 * o2 * o2 + yy * mb * c2 * o2 * o2 - y1 * p * s12 * o2 * o2
                 + y2 * (p * s12 * o1 * o1 + mb * g * s2));
-        let h12 = y1 * p * c12 * w[3] + y2 * p * c12 * w[2]
+        let h12 = y1 * p * c12 * w[3]
+            + y2 * p * c12 * w[2]
             + h * (y1 * p * s12 * o2 * o2 - y2 * p * s12 * o1 * o1);
         // ∂²φ/∂θ∂w (w = v' − v)
         let t1w = [

@@ -6,6 +6,7 @@ mod constraints;
 pub mod cost;
 pub mod layout;
 pub mod problem;
+pub mod residuals;
 pub mod task;
 pub mod tasks;
 
@@ -26,6 +27,8 @@ pub enum OcpError {
         reason: String,
     },
     /// No built-in task has that name.
-    #[error("unknown task `{0}` (known: dynamics, vertical-hop, forward-hop, front-flip, back-flip)")]
+    #[error(
+        "unknown task `{0}` (known: dynamics, vertical-hop, forward-hop, front-flip, back-flip)"
+    )]
     UnknownTask(String),
 }

@@ -183,8 +183,7 @@ impl Nlp for HopperNlp {
     fn constraint_bounds(&self, lower: &mut [f64], upper: &mut [f64]) {
         for p in &self.families {
             let rows = p.row0..p.row0 + p.family.num_rows();
-            p.family
-                .bounds(&mut lower[rows.clone()], &mut upper[rows]);
+            p.family.bounds(&mut lower[rows.clone()], &mut upper[rows]);
         }
     }
 
@@ -244,11 +243,8 @@ impl Nlp for HopperNlp {
         );
         for p in &self.families {
             let rows = p.row0..p.row0 + p.family.num_rows();
-            p.family.hessian_values(
-                x,
-                &y[rows],
-                &mut values[p.hess0..p.hess0 + p.hess_len],
-            );
+            p.family
+                .hessian_values(x, &y[rows], &mut values[p.hess0..p.hess0 + p.hess_len]);
         }
         Self::check_finite(values, "Hessian entry")
     }

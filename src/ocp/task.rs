@@ -141,7 +141,9 @@ impl Task {
             field: field.to_string(),
             reason,
         };
-        self.params.validate().map_err(|e| bad("params", e.to_string()))?;
+        self.params
+            .validate()
+            .map_err(|e| bad("params", e.to_string()))?;
         let n = self.modes.len();
         if n < 2 {
             return Err(bad("modes", format!("need at least 2 knots, got {n}")));

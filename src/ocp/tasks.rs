@@ -32,7 +32,16 @@ pub fn standing_state() -> State {
 /// The initial state of the pure-dynamics task: hanging from the pinned foot,
 /// `[−½ sin π, ½ cos π, π, π/2, 0, 0, 0, 0]`.
 pub fn hanging_state() -> State {
-    State::from([-0.5 * PI.sin(), 0.5 * PI.cos(), PI, FRAC_PI_2, 0.0, 0.0, 0.0, 0.0])
+    State::from([
+        -0.5 * PI.sin(),
+        0.5 * PI.cos(),
+        PI,
+        FRAC_PI_2,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+    ])
 }
 
 /// A stance–flight–stance maneuver: its schedule and the flight's shape.
@@ -167,10 +176,18 @@ pub fn describe(name: &str) -> Option<&'static str> {
         "dynamics" => {
             "70 stance knots, u = 0, hanging from the pinned foot: the optimum is the simulator's rollout"
         }
-        "vertical-hop" => "75 knots (stance 0-24, flight 25-49, stance 50-74), apex 0.2 m, lands where it started",
-        "forward-hop" => "75 knots (stance 0-24, flight 25-49, stance 50-74), apex 0.1 m, lands 0.15 m ahead",
-        "front-flip" => "100 knots (stance 0-29, flight 30-79, stance 80-99), apex 0.375 m, rotation -2π",
-        "back-flip" => "100 knots (stance 0-29, flight 30-79, stance 80-99), apex 0.375 m, rotation +2π",
+        "vertical-hop" => {
+            "75 knots (stance 0-24, flight 25-49, stance 50-74), apex 0.2 m, lands where it started"
+        }
+        "forward-hop" => {
+            "75 knots (stance 0-24, flight 25-49, stance 50-74), apex 0.1 m, lands 0.15 m ahead"
+        }
+        "front-flip" => {
+            "100 knots (stance 0-29, flight 30-79, stance 80-99), apex 0.375 m, rotation -2π"
+        }
+        "back-flip" => {
+            "100 knots (stance 0-29, flight 30-79, stance 80-99), apex 0.375 m, rotation +2π"
+        }
         _ => return None,
     })
 }

@@ -1,8 +1,9 @@
 //! One implicit step solved by Newton's method.
 
-use nalgebra::{SMatrix, SVector};
+use nalgebra::{SMatrix, SVector, Vector4};
 
 use crate::model::contact::{pin_jacobian, pin_residual};
+use crate::model::dynamics::{Trig, mass_matrix};
 use crate::model::step::{ImplicitEuler, StepPoint, Transcription, var};
 use crate::model::{Control, Force, Mode, Params, State};
 use crate::sim::SimError;
@@ -16,7 +17,8 @@ pub struct StepOutcome {
     pub lambda: Force,
     /// Newton iterations taken.
     pub iterations: usize,
-    /// Final ∞-norm of the implicit equations (dynamics in inverse-free form and contact).
+    /// Final ∞-norm of the step equations: the dynamics in both the inverse-free and the
+    /// §2 form (`M⁻¹`-scaled), and the contact conditions.
     pub residual: f64,
 }
 
@@ -48,6 +50,17 @@ pub fn simulate_step(
 
 /// Unknowns `[x_{k+1} (8); λ_k (2)]`; into flight the last two equations are `λ_k = 0`.
 type Unknowns = SVector<f64, 10>;
+
+/// The ∞-norm by which a step is judged: the §2 form of the dynamics residual
+/// (`[r_q; M⁻¹ r_v]`) and the contact residual.
+fn judged_norm(scheme: &ImplicitEuler, x_next: &State, f: &Unknowns) -> f64 {
+    let t = Trig::new(x_next[2], x_next[3]);
+    let r_v = Vector4::new(f[4], f[5], f[6], f[7]);
+    let explicit_v = mass_matrix(&scheme.coefficients, &t)
+        .cholesky()
+        .map_or(f64::INFINITY, |c| c.solve(&r_v).amax());
+    f.amax().max(explicit_v)
+}
 
 /// Residual and Jacobian of the step equations in the unknowns `[x_{k+1}; λ_k]`.
 fn equations(
@@ -109,14 +122,14 @@ fn newton(
 ) -> Result<StepOutcome, SimError> {
     let (mut x_next, mut lambda) = guess;
     let (mut f, mut df) = equations(params, scheme, x, u, &x_next, &lambda, stance);
-    let mut norm = f.amax();
+    let mut norm = judged_norm(scheme, &x_next, &f);
     let mut iterations = 0;
     let failed = |residual: f64, iterations: usize| SimError::NewtonFailed {
         step,
         residual,
         iterations,
     };
-    while !(norm <= tol) {
+    while norm.is_nan() || norm > tol {
         if iterations >= max_iter || !norm.is_finite() {
             return Err(failed(norm, iterations));
         }
@@ -132,7 +145,7 @@ fn newton(
             trial_l[0] -= alpha * delta[8];
             trial_l[1] -= alpha * delta[9];
             let (tf, tdf) = equations(params, scheme, x, u, &trial_x, &trial_l, stance);
-            let trial_norm = tf.amax();
+            let trial_norm = judged_norm(scheme, &trial_x, &tf);
             // Accept any decrease; near the solution the full step is taken (quadratic
             // convergence), far from it the step is halved until the residual drops.
             if trial_norm < norm || alpha < 1e-4 {

@@ -64,7 +64,7 @@ pub fn simulate(
     options: &SimOptions,
 ) -> Result<Rollout, SimError> {
     params.validate()?;
-    if !(options.tol > 0.0) {
+    if options.tol.is_nan() || options.tol <= 0.0 {
         return Err(SimError::InvalidOption {
             name: "tol",
             value: options.tol,

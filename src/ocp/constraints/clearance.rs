@@ -16,7 +16,9 @@ pub(crate) struct FootClearance {
 
 impl FootClearance {
     pub(crate) fn new(layout: Layout, l1: f64, modes: &[Mode]) -> Self {
-        let knots = (0..modes.len()).filter(|&k| modes[k] == Mode::Flight).collect();
+        let knots = (0..modes.len())
+            .filter(|&k| modes[k] == Mode::Flight)
+            .collect();
         Self {
             layout,
             half_l1: 0.5 * l1,

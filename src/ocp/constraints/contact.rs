@@ -25,7 +25,7 @@ pub(crate) struct Contact {
 }
 
 impl Contact {
-    fn into_stance(&self, k: usize) -> bool {
+    fn arrives_in_stance(&self, k: usize) -> bool {
         self.modes[k + 1] == Mode::Stance
     }
 }
@@ -40,7 +40,7 @@ impl ConstraintFamily for Contact {
     fn values(&self, w: &[f64], out: &mut [f64]) {
         let l = &self.layout;
         for k in 0..l.steps() {
-            let v = if self.into_stance(k) {
+            let v = if self.arrives_in_stance(k) {
                 pin_residual(&self.params, &l.state(w, k), &l.state(w, k + 1))
             } else {
                 l.force(w, k)
@@ -53,7 +53,7 @@ impl ConstraintFamily for Contact {
         let l = &self.layout;
         for k in 0..l.steps() {
             let (rx, ry) = (row0 + 2 * k, row0 + 2 * k + 1);
-            if self.into_stance(k) {
+            if self.arrives_in_stance(k) {
                 for z in PIN_X {
                     pattern.push(rx, l.step_var(k, z));
                 }
@@ -70,7 +70,7 @@ impl ConstraintFamily for Contact {
         let l = &self.layout;
         let mut e = 0;
         for k in 0..l.steps() {
-            if self.into_stance(k) {
+            if self.arrives_in_stance(k) {
                 let jac = pin_jacobian(&self.params, &l.state(w, k), &l.state(w, k + 1));
                 for z in PIN_X {
                     out[e] = jac[(0, z)];
@@ -90,7 +90,7 @@ impl ConstraintFamily for Contact {
     fn hessian_structure(&self, pattern: &mut SparsityPattern) {
         let l = &self.layout;
         for k in 0..l.steps() {
-            if self.into_stance(k) {
+            if self.arrives_in_stance(k) {
                 let (t, t_next) = (l.x(k) + 2, l.x(k + 1) + 2);
                 pattern.push(t, t);
                 pattern.push(t_next, t_next);
@@ -101,7 +101,7 @@ impl ConstraintFamily for Contact {
         let l = &self.layout;
         let mut e = 0;
         for k in 0..l.steps() {
-            if self.into_stance(k) {
+            if self.arrives_in_stance(k) {
                 let mu = Vector2::new(y[2 * k], y[2 * k + 1]);
                 let (h_k, h_next) =
                     pin_weighted_hessian(&self.params, &l.state(w, k), &l.state(w, k + 1), &mu);

@@ -1,0 +1,52 @@
+//! Command-line interface (clap derive). Each subcommand lives in its own file.
+
+mod simulate;
+mod tasks;
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+
+/// Plans hops and flips for a planar two-link robot leg by trajectory optimization.
+///
+/// The model, simulator and optimization problem are those of the project's PROBLEM.md:
+/// a two-link leg (1 kg, 1 m links), implicit Euler at 100 Hz, the foot pinned in stance and
+/// free in flight. Results are written as JSON solution files (format hopper-solution/1).
+#[derive(Debug, Parser)]
+#[command(name = "hopper", version, about, long_about)]
+pub struct Cli {
+    /// What to do.
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+/// The subcommands.
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// List the built-in tasks.
+    Tasks,
+    /// Simulate a task with zero controls, or replay the controls of a solution file.
+    Simulate(simulate::SimulateArgs),
+}
+
+/// Where results go by default.
+pub fn default_out() -> PathBuf {
+    PathBuf::from("out")
+}
+
+/// Parses the command line, runs it and maps the outcome to an exit status.
+pub fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let outcome = match cli.command {
+        Command::Tasks => tasks::run(),
+        Command::Simulate(args) => simulate::run(&args),
+    };
+    match outcome {
+        Ok(code) => code,
+        Err(err) => {
+            eprintln!("error: {err:#}");
+            ExitCode::from(2)
+        }
+    }
+}

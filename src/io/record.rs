@@ -1,0 +1,147 @@
+//! Conversions between tasks and trajectories and the solution file.
+
+use std::collections::BTreeMap;
+
+use crate::io::{
+    IoError, ParamsRecord, SOLUTION_FORMAT, SolutionFile, SolverRecord, WeightsRecord,
+};
+use crate::model::{Actuation, Control, Force, Params, State};
+use crate::ocp::{Goal, Task, TaskOptions, Weights};
+
+/// A trajectory as rows: states (N), controls (N−1), contact forces (N−1).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Trajectory {
+    /// States at the knots.
+    pub x: Vec<State>,
+    /// Controls of the steps, N·m.
+    pub u: Vec<Control>,
+    /// Contact forces of the steps, N.
+    pub lambda: Vec<Force>,
+}
+
+fn rows<const D: usize>(v: &[nalgebra::SVector<f64, D>]) -> Vec<[f64; D]> {
+    v.iter().map(|r| (*r).into()).collect()
+}
+
+/// The solution file of `task` with trajectory `traj` and solver record `solver`.
+pub fn solution_file(task: &Task, traj: &Trajectory, solver: SolverRecord) -> SolutionFile {
+    let p = &task.params;
+    let mut options = BTreeMap::new();
+    if task.options.any() {
+        options.insert(
+            "foot_clearance".to_string(),
+            serde_json::Value::Bool(task.options.foot_clearance),
+        );
+        options.insert(
+            "unilateral".to_string(),
+            serde_json::Value::Bool(task.options.unilateral),
+        );
+    }
+    SolutionFile {
+        format: SOLUTION_FORMAT.to_string(),
+        task: task.name.clone(),
+        params: ParamsRecord {
+            m1: p.m1,
+            m2: p.m2,
+            l1: p.l1,
+            l2: p.l2,
+            i1: p.i1,
+            i2: p.i2,
+            g: p.g,
+            h: p.h,
+            actuation: task.actuation.name().to_string(),
+        },
+        modes: task.modes.clone(),
+        x: rows(&traj.x),
+        u: rows(&traj.u),
+        lambda: rows(&traj.lambda),
+        reference: rows(&task.reference),
+        x_init: task.x_init.into(),
+        x_goal: task.goal.as_ref().map(|g| g.state.into()),
+        weights: WeightsRecord {
+            q: task.weights.q.to_vec(),
+            r: task.weights.r.to_vec(),
+            qn: task.weights.qn.to_vec(),
+        },
+        solver,
+        options: (!options.is_empty()).then_some(options),
+        extra: BTreeMap::new(),
+    }
+}
+
+fn fixed<const D: usize>(field: &str, v: &[f64]) -> Result<[f64; D], IoError> {
+    v.try_into().map_err(|_| IoError::Invalid {
+        field: field.to_string(),
+        reason: format!("expected {D} values, found {}", v.len()),
+    })
+}
+
+fn option_flag(file: &SolutionFile, name: &str) -> Result<bool, IoError> {
+    match file.options.as_ref().and_then(|o| o.get(name)) {
+        None => Ok(false),
+        Some(serde_json::Value::Bool(b)) => Ok(*b),
+        Some(other) => Err(IoError::Invalid {
+            field: format!("options.{name}"),
+            reason: format!("expected true or false, found {other}"),
+        }),
+    }
+}
+
+/// Reconstructs the task a solution file was made for: its parameters, schedule, initial
+/// state, goal (with the components PROBLEM.md §4 constrains for its schedule), reference,
+/// weights and options. The `dynamics` task's zero-control condition is implied by its name.
+pub fn task_of(file: &SolutionFile) -> Result<Task, IoError> {
+    file.validate()?;
+    let r = &file.params;
+    let actuation = Actuation::from_name(&r.actuation).ok_or_else(|| IoError::Invalid {
+        field: "params.actuation".into(),
+        reason: format!("unknown actuation model \"{}\"", r.actuation),
+    })?;
+    let params = Params {
+        m1: r.m1,
+        m2: r.m2,
+        l1: r.l1,
+        l2: r.l2,
+        i1: r.i1,
+        i2: r.i2,
+        g: r.g,
+        h: r.h,
+    };
+    params.validate().map_err(|e| IoError::Invalid {
+        field: "params".into(),
+        reason: e.to_string(),
+    })?;
+    let weights = Weights {
+        q: fixed("weights.Q", &file.weights.q)?,
+        r: fixed("weights.R", &file.weights.r)?,
+        qn: fixed("weights.QN", &file.weights.qn)?,
+    };
+    let goal = file
+        .x_goal
+        .map(|g| Goal::for_schedule(State::from(g), &file.modes));
+    Ok(Task {
+        name: file.task.clone(),
+        description: String::new(),
+        params,
+        actuation,
+        modes: file.modes.clone(),
+        x_init: State::from(file.x_init),
+        goal,
+        reference: file.reference.iter().map(|r| State::from(*r)).collect(),
+        weights,
+        zero_controls: file.task == "dynamics",
+        options: TaskOptions {
+            foot_clearance: option_flag(file, "foot_clearance")?,
+            unilateral: option_flag(file, "unilateral")?,
+        },
+    })
+}
+
+/// The trajectory stored in a solution file.
+pub fn trajectory_of(file: &SolutionFile) -> Trajectory {
+    Trajectory {
+        x: file.x.iter().map(|r| State::from(*r)).collect(),
+        u: file.u.iter().map(|r| Control::from(*r)).collect(),
+        lambda: file.lambda.iter().map(|r| Force::from(*r)).collect(),
+    }
+}
