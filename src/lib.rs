@@ -26,3 +26,4 @@ pub mod pipeline;
 pub mod plot;
 pub mod sim;
 pub mod solver;
+pub mod verify;

@@ -2,6 +2,7 @@
 
 mod simulate;
 mod tasks;
+mod verify;
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -28,6 +29,8 @@ pub enum Command {
     Tasks,
     /// Simulate a task with zero controls, or replay the controls of a solution file.
     Simulate(simulate::SimulateArgs),
+    /// Re-check a solution file: residuals, cost and the simulator replay of its controls.
+    Verify(verify::VerifyArgs),
 }
 
 /// Where results go by default.
@@ -41,6 +44,7 @@ pub fn main() -> ExitCode {
     let outcome = match cli.command {
         Command::Tasks => tasks::run(),
         Command::Simulate(args) => simulate::run(&args),
+        Command::Verify(args) => verify::run(&args),
     };
     match outcome {
         Ok(code) => code,
