@@ -134,8 +134,11 @@ unsafe extern "C" {
     ) -> Bool;
 
     /// Sets a floating-point option; `FALSE` if the keyword or value is invalid.
-    pub fn AddIpoptNumOption(ipopt_problem: IpoptProblem, keyword: *mut c_char, val: Number)
-    -> Bool;
+    pub fn AddIpoptNumOption(
+        ipopt_problem: IpoptProblem,
+        keyword: *mut c_char,
+        val: Number,
+    ) -> Bool;
 
     /// Sets an integer option; `FALSE` if the keyword or value is invalid.
     pub fn AddIpoptIntOption(ipopt_problem: IpoptProblem, keyword: *mut c_char, val: Int) -> Bool;

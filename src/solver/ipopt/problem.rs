@@ -81,7 +81,9 @@ impl Problem {
         let raw = NonNull::new(raw).ok_or(IpoptError::CreateFailed { n, m, nele_jac })?;
         let problem = Self { raw };
         // SAFETY: a live problem and a callback with the C interface's signature.
-        unsafe { ffi::SetIntermediateCallback(problem.raw.as_ptr(), Some(callbacks::intermediate)) };
+        unsafe {
+            ffi::SetIntermediateCallback(problem.raw.as_ptr(), Some(callbacks::intermediate))
+        };
         Ok(problem)
     }
 
@@ -130,14 +132,22 @@ impl Problem {
     ///
     /// # Errors
     /// [`IpoptError::OutputFile`] if the path has a NUL byte or cannot be opened.
-    pub(super) fn open_output_file(&mut self, path: &str, print_level: i32) -> Result<(), IpoptError> {
+    pub(super) fn open_output_file(
+        &mut self,
+        path: &str,
+        print_level: i32,
+    ) -> Result<(), IpoptError> {
         let error = || IpoptError::OutputFile {
             path: path.to_string(),
         };
         let file_name = CString::new(path).map_err(|_| error())?;
         // SAFETY: a live problem and a NUL-terminated string that IPOPT only reads.
         let opened = unsafe {
-            ffi::OpenIpoptOutputFile(self.raw.as_ptr(), file_name.as_ptr().cast_mut(), print_level)
+            ffi::OpenIpoptOutputFile(
+                self.raw.as_ptr(),
+                file_name.as_ptr().cast_mut(),
+                print_level,
+            )
         };
         if opened == ffi::FALSE {
             return Err(error());

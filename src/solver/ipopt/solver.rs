@@ -117,7 +117,15 @@ impl IpoptSolver {
         let nele_jac = jacobian_indices.0.len();
         let nele_hess = hessian_indices.0.len();
         let mut problem = Problem::create(&mut bounds, nele_jac, nele_hess)?;
-        for option in self.options.ipopt_options() {
+        let largest_inequality_bound = bounds
+            .g_lower
+            .iter()
+            .zip(&bounds.g_upper)
+            .filter(|(lower, upper)| lower != upper)
+            .flat_map(|(&lower, &upper)| [lower, upper])
+            .filter(|bound| bound.is_finite())
+            .fold(0.0_f64, |largest, bound| largest.max(bound.abs()));
+        for option in self.options.ipopt_options(largest_inequality_bound) {
             problem.set_option(&option)?;
         }
         if let Some(path) = &self.options.output_file {
@@ -127,8 +135,7 @@ impl IpoptSolver {
             problem.open_output_file(path, self.options.file_print_level)?;
         }
 
-        let context =
-            CallbackContext::new(nlp, jacobian_indices, jacobian.len(), hessian_indices);
+        let context = CallbackContext::new(nlp, jacobian_indices, jacobian.len(), hessian_indices);
         let mut iterate = Iterate {
             x: vec![0.0; n],
             y: vec![0.0; m],
@@ -186,8 +193,11 @@ pub fn solve_ipopt(nlp: &dyn Nlp, options: &IpoptOptions) -> Result<SolveResult,
 
 fn check_bounds(kind: &'static str, lower: &[f64], upper: &[f64]) -> Result<(), IpoptError> {
     for (index, (&lower, &upper)) in lower.iter().zip(upper).enumerate() {
-        // `!(lower <= upper)` also catches NaN.
-        if !(lower <= upper) || lower == f64::INFINITY || upper == f64::NEG_INFINITY {
+        let ordered = matches!(
+            lower.partial_cmp(&upper),
+            Some(std::cmp::Ordering::Less | std::cmp::Ordering::Equal)
+        );
+        if !ordered || lower == f64::INFINITY || upper == f64::NEG_INFINITY {
             return Err(IpoptError::InvalidBounds {
                 kind,
                 index,

@@ -61,7 +61,9 @@ pub(super) fn residuals(
     jacobian: &SparsityPattern,
     iterate: &mut Iterate,
 ) -> Result<Residuals, String> {
-    let evaluated = catch_unwind(AssertUnwindSafe(|| evaluate(nlp, bounds, jacobian, iterate)));
+    let evaluated = catch_unwind(AssertUnwindSafe(|| {
+        evaluate(nlp, bounds, jacobian, iterate)
+    }));
     match evaluated {
         Ok(Ok(residuals)) => Ok(residuals),
         Ok(Err(error)) => Err(format!("at the final point: {error}")),
@@ -92,9 +94,8 @@ fn evaluate(
     iterate: &mut Iterate,
 ) -> Result<Residuals, EvalError> {
     let finite = |values: &[f64]| values.iter().all(|value| value.is_finite());
-    if !(finite(&iterate.x) && finite(&iterate.y))
-        || !(finite(&iterate.z_lower) && finite(&iterate.z_upper))
-    {
+    let all = [&iterate.x, &iterate.y, &iterate.z_lower, &iterate.z_upper];
+    if !all.iter().all(|values| finite(values)) {
         return Err(EvalError("IPOPT's final iterate is not finite".to_string()));
     }
     let x = &iterate.x;
