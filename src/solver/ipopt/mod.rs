@@ -21,6 +21,21 @@
 //! IPOPT's verdict is checked: the final point is evaluated again, unscaled, in this
 //! crate's measures ([`verify`]), and the status is mapped as [`status`] documents.
 //! Option choices that differ from IPOPT's defaults are listed in [`options`].
+//!
+//! What Ipopt 3.11.9 (Debian's) does that a caller would not expect, measured here:
+//! - With its default `bound_relax_factor` 1e-8 it reports `Solve_Succeeded` at points that
+//!   violate inequality constraints by up to 1e-8 · |bound| (HS071: 5e-8 and, with x1
+//!   fixed, 2.5e-7), more than `constr_viol_tol` = 1e-8; hence
+//!   [`IpoptOptions::bound_relax_factor`].
+//! - For fixed variables (x_L = x_U, removed by `fixed_variable_treatment make_parameter`)
+//!   it returns `mult_x_L` = `mult_x_U` = 0; [`verify`] recomputes them.
+//! - It reads `ipopt.opt` from the working directory unless `option_file_name` is set to
+//!   `""`, and prints a banner unless `sb` is `yes` (both set here). A rejected option is
+//!   explained on stdout even at `print_level` 0.
+//! - It accepts the Hessian in the lower, the upper or a mix of both triangles (identical
+//!   iterates with MUMPS); this backend still rejects entries above the diagonal, which
+//!   the [`Nlp`](crate::solver::Nlp) contract excludes.
+//! - It is not thread-safe with MUMPS; solves are serialized by a process-wide lock.
 
 mod callbacks;
 pub mod error;
