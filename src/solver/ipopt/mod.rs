@@ -35,7 +35,8 @@
 //! - It accepts the Hessian in the lower, the upper or a mix of both triangles (identical
 //!   iterates with MUMPS); this backend still rejects entries above the diagonal, which
 //!   the [`Nlp`](crate::solver::Nlp) contract excludes.
-//! - It is not thread-safe with MUMPS; solves are serialized by a process-wide lock.
+//! - MUMPS is not thread-safe (IPOPT's maintainers, coin-or/Ipopt#733; only 3.14 and later
+//!   serialize MUMPS calls themselves), so solves are serialized by a process-wide lock.
 
 mod callbacks;
 pub mod error;

@@ -12,8 +12,8 @@ use super::status::{ApplicationReturnStatus, Verification, map_status};
 use super::verify::residuals_or_infinite;
 use crate::solver::{Nlp, SolveResult, SparsityPattern};
 
-/// Serializes IPOPT solves within the process: Ipopt 3.11 with MUMPS is not thread-safe
-/// (MUMPS's sequential MPI stub and the Fortran runtime hold global state).
+/// Serializes IPOPT solves within the process: MUMPS is not thread-safe, and Ipopt 3.11
+/// (unlike 3.14 and later) does not serialize its calls to MUMPS itself.
 static IPOPT_LOCK: Mutex<()> = Mutex::new(());
 
 /// A solve's result together with what only IPOPT can tell.
