@@ -111,7 +111,7 @@ impl PixelMap {
 }
 
 /// Height of the text strip above the scene, px.
-const HEADER: u32 = 40;
+const HEADER: u32 = 46;
 
 /// Writes the animation of `sol` to `path` (creating its directory) and returns what it
 /// wrote. The scene is drawn to scale (equal metres per pixel on both axes), the view box
@@ -179,9 +179,18 @@ fn draw_frame<DB: DrawingBackend>(
         [(0, gy), (w as i32, h as i32)],
         ground.filled(),
     ))?;
-    for x in (-(h as i32)..w as i32).step_by(14) {
+    // 45° hatching, each line clipped to the strip by hand.
+    let (wi, hi) = (w as i32, h as i32);
+    let depth = hi - gy;
+    for x in (-depth..wi).step_by(14) {
+        let start = if x < 0 { (0, hi + x) } else { (x, hi) };
+        let end = if x + depth > wi {
+            (wi, gy + (x + depth - wi))
+        } else {
+            (x + depth, gy)
+        };
         root.draw(&PathElement::new(
-            vec![(x, h as i32), (x + (h as i32 - gy), gy)],
+            vec![start, end],
             RGBColor(200, 190, 170).stroke_width(1),
         ))?;
     }
@@ -267,7 +276,7 @@ fn draw_frame<DB: DrawingBackend>(
     let mode = if frame.stance { "stance" } else { "flight" };
     root.draw(&Text::new(
         format!("t = {:.2} s   {mode}", frame.t),
-        (8, 4),
+        (8, 6),
         left.clone(),
     ))?;
     let f = frame.force[0].hypot(frame.force[1]);
@@ -279,13 +288,17 @@ fn draw_frame<DB: DrawingBackend>(
     let clip_note = if clipped { " (arrow clipped)" } else { "" };
     root.draw(&Text::new(
         format!("|λ| = {} N = {:.2} mg{clip_note}", num(f), in_weights),
-        (8, 21),
+        (8, 25),
         left,
     ))?;
-    root.draw(&Text::new(sol.task.clone(), (w as i32 - 8, 4), right))?;
+    root.draw(&Text::new(sol.task.clone(), (w as i32 - 8, 6), right))?;
     let bar_m = 0.5;
     let bar_px = (bar_m * map.scale).round() as i32;
     let (bx, by) = (w as i32 - 12 - bar_px, h as i32 - 10);
+    root.draw(&Rectangle::new(
+        [(bx - 6, by - 24), (bx + bar_px + 6, by + 7)],
+        WHITE.mix(0.85).filled(),
+    ))?;
     root.draw(&PathElement::new(
         vec![(bx, by), (bx + bar_px, by)],
         INK.stroke_width(2),

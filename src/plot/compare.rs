@@ -8,7 +8,7 @@ use plotters::style::RGBColor;
 use crate::io::SolutionFile;
 use crate::plot::PlotError;
 use crate::plot::markup::num;
-use crate::plot::panels::{self, Curve, FigureSpec, Panel};
+use crate::plot::panels::{self, Curve, FigureSpec, Panel, Stroke};
 use crate::plot::series::{checked, final_time, knot_series, stance_intervals, step_series};
 use crate::plot::style::{BLUE, CYAN, GREEN, ORANGE, PURPLE, RED};
 
@@ -20,8 +20,8 @@ pub const COMPARE_STEM: &str = "solver_vs_simulator";
 ///
 /// `sol` is the optimizer's trajectory, `replay` the simulator's rollout of `sol`'s controls
 /// from the same initial state (same knots, modes and time step). Three panels over t [s]:
-/// x, y of link 1's centre [m]; θ1, θ2 [rad]; λx, λy [N]; the solver solid, the simulator
-/// dashed, each panel captioned with the largest absolute difference of its curves.
+/// x, y of link 1's centre [m]; θ1, θ2 [rad]; λx, λy [N]; the solver wide and translucent,
+/// the simulator dashed on top, each panel captioned with the largest absolute difference of its curves.
 ///
 /// # Errors
 /// [`PlotError::Solution`] if either file fails validation; [`PlotError::Mismatch`] if they
@@ -84,13 +84,13 @@ fn pair_panel(
             label: format!("{name} solver"),
             points: solver,
             color,
-            dashed: false,
+            stroke: Stroke::Wide,
         });
         curves.push(Curve {
             label: format!("{name} simulator"),
             points: sim,
             color,
-            dashed: true,
+            stroke: Stroke::Dashed,
         });
     }
     Panel {

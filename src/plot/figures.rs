@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 use crate::io::SolutionFile;
 use crate::plot::PlotError;
 use crate::plot::markup::headline;
-use crate::plot::panels::{self, Curve, FigureSpec, Panel, RenderedSvg};
+use crate::plot::panels::{self, Curve, FigureSpec, Panel, RenderedSvg, Stroke};
 use crate::plot::series::{checked, final_time, knot_series, stance_intervals, step_series};
 use crate::plot::style::{BLUE, BROWN, CYAN, GREEN, ORANGE, PINK, PURPLE, RED};
 
@@ -44,13 +44,13 @@ fn curve(
     label: &str,
     points: Vec<(f64, f64)>,
     color: plotters::style::RGBColor,
-    dashed: bool,
+    stroke: Stroke,
 ) -> Curve {
     Curve {
         label: label.to_string(),
         points,
         color,
-        dashed,
+        stroke,
     }
 }
 
@@ -64,8 +64,13 @@ fn trajectory_spec(sol: &SolutionFile) -> FigureSpec {
                 .iter()
                 .flat_map(|&(i, name, color)| {
                     [
-                        curve(name, knot_series(sol, x, i), color, false),
-                        curve(&format!("{name} ref."), knot_series(sol, r, i), color, true),
+                        curve(name, knot_series(sol, x, i), color, Stroke::Solid),
+                        curve(
+                            &format!("{name} ref."),
+                            knot_series(sol, r, i),
+                            color,
+                            Stroke::Dashed,
+                        ),
                     ]
                 })
                 .collect(),
@@ -79,7 +84,7 @@ fn trajectory_spec(sol: &SolutionFile) -> FigureSpec {
         curves: comps
             .iter()
             .enumerate()
-            .map(|(i, &(name, color))| curve(name, step_series(sol, rows, i), color, false))
+            .map(|(i, &(name, color))| curve(name, step_series(sol, rows, i), color, Stroke::Solid))
             .collect(),
     };
     let panels = vec![

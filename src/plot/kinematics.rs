@@ -1,8 +1,9 @@
-//! The leg's points from its generalized coordinates (PROBLEM.md §1), for drawing only.
-//!
-//! A private copy of the formulas until `hopper::model::kinematics` lands on main.
+//! The leg's points from its generalized coordinates, for drawing: an adapter from the
+//! solution file's parameters to [`crate::model::kinematics`] (PROBLEM.md §1).
 
 use crate::io::ParamsRecord;
+use crate::model::Params;
+use crate::model::kinematics::{self, Coords};
 
 /// A point in the world frame, m (y up, ground at y = 0).
 pub(crate) type Point = [f64; 2];
@@ -20,30 +21,37 @@ pub(crate) struct LegPoints {
     pub com: Point,
 }
 
+/// The model parameters of a solution file's record (the actuation name is not needed).
+pub(crate) fn model_params(p: &ParamsRecord) -> Params {
+    Params {
+        m1: p.m1,
+        m2: p.m2,
+        l1: p.l1,
+        l2: p.l2,
+        i1: p.i1,
+        i2: p.i2,
+        g: p.g,
+        h: p.h,
+    }
+}
+
 /// The leg's points at `q = [x, y, θ1, θ2]` (m, m, rad, rad) with the masses and lengths of
-/// `params`.
+/// `params`. A leg of zero total mass (which `validate` of the model rejects) puts its centre
+/// of mass midway between the link centres instead of dividing by zero.
 pub(crate) fn leg_points(params: &ParamsRecord, q: &[f64]) -> LegPoints {
-    let (x, y, th1, th2) = (q[0], q[1], q[2], q[3]);
-    let (s1, c1) = th1.sin_cos();
-    let (s2, c2) = th2.sin_cos();
-    let (hl1, l2) = (0.5 * params.l1, params.l2);
-    let foot = [x + hl1 * s1, y - hl1 * c1];
-    let knee = [x - hl1 * s1, y + hl1 * c1];
-    let hip = [knee[0] - l2 * s2, knee[1] + l2 * c2];
-    let p2 = [knee[0] - 0.5 * l2 * s2, knee[1] + 0.5 * l2 * c2];
-    let mass = params.m1 + params.m2;
-    let com = if mass > 0.0 {
-        [
-            (params.m1 * x + params.m2 * p2[0]) / mass,
-            (params.m1 * y + params.m2 * p2[1]) / mass,
-        ]
+    let p = model_params(params);
+    let c = Coords::new(q[0], q[1], q[2], q[3]);
+    let arr = |v: kinematics::Point| [v[0], v[1]];
+    let com = if p.total_mass() > 0.0 {
+        arr(kinematics::center_of_mass(&p, &c))
     } else {
-        [0.5 * (x + p2[0]), 0.5 * (y + p2[1])]
+        let p2 = kinematics::link2_center(&p, &c);
+        [0.5 * (q[0] + p2[0]), 0.5 * (q[1] + p2[1])]
     };
     LegPoints {
-        foot,
-        knee,
-        hip,
+        foot: arr(kinematics::foot(&p, &c)),
+        knee: arr(kinematics::knee(&p, &c)),
+        hip: arr(kinematics::hip(&p, &c)),
         com,
     }
 }

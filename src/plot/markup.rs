@@ -41,6 +41,31 @@ pub(crate) fn num(v: f64) -> String {
     }
 }
 
+/// A tick label for `v` on an axis spanning `span`: the fewest decimals (at most the axis'
+/// resolution allows) that show `v` exactly to a millionth of the span; `-0` printed as `0`;
+/// scientific notation on axes spanning less than 1e-3 or more than 1e5.
+pub(crate) fn tick(v: f64, span: f64) -> String {
+    let span = span.abs();
+    if !(v.is_finite() && span.is_finite() && span > 0.0) {
+        return format!("{v}");
+    }
+    if v.abs() < 1e-9 * span {
+        return "0".into();
+    }
+    if !(1e-3..=1e5).contains(&span) {
+        return format!("{v:.2e}");
+    }
+    let tol = 1e-6 * span;
+    let max_dec = ((-(span / 20.0).log10()).ceil().max(0.0) as usize + 2).min(9);
+    for dec in 0..=max_dec {
+        let scale = 10f64.powi(dec as i32);
+        if (v - (v * scale).round() / scale).abs() < tol {
+            return format!("{v:.dec$}");
+        }
+    }
+    format!("{v:.max_dec$}")
+}
+
 /// `task — status, N iterations, cost C`: the headline of every figure.
 pub(crate) fn headline(sol: &SolutionFile) -> String {
     let mut out = format!("{} — {}", sol.task, sol.solver.status);
@@ -78,6 +103,16 @@ mod tests {
         assert_eq!(num(0.004), "0.004000");
         assert_eq!(num(1e-10), "1.000e-10");
         assert_eq!(num(0.0), "0");
+    }
+
+    #[test]
+    fn ticks_use_the_fewest_decimals_and_no_negative_zero() {
+        assert_eq!(tick(0.4, 1.2), "0.4");
+        assert_eq!(tick(-0.0, 1.2), "0");
+        assert_eq!(tick(-1e-17, 1.2), "0");
+        assert_eq!(tick(150.0, 160.0), "150");
+        assert_eq!(tick(2.5, 7.0), "2.5");
+        assert_eq!(tick(2e-9, 1e-8), "2.00e-9");
     }
 
     #[test]

@@ -11,8 +11,11 @@ use serde::Serialize;
 
 use crate::plot::PlotError;
 use crate::plot::font::{self, FAMILY};
+use crate::plot::markup::tick;
 use crate::plot::series::padded_range;
-use crate::plot::style::{CURVE_WIDTH, DASH, INK, LABEL_SIZE, STANCE_ALPHA, TICK_SIZE, TITLE_SIZE};
+use crate::plot::style::{
+    CURVE_WIDTH, DASH, INK, LABEL_SIZE, STANCE_ALPHA, TICK_SIZE, TITLE_SIZE, WIDE_ALPHA, WIDE_WIDTH,
+};
 
 /// One curve of a panel.
 pub(crate) struct Curve {
@@ -22,8 +25,20 @@ pub(crate) struct Curve {
     pub points: Vec<(f64, f64)>,
     /// Stroke colour.
     pub color: RGBColor,
-    /// Dashed (reference, replay) or solid.
-    pub dashed: bool,
+    /// How the curve is stroked.
+    pub stroke: Stroke,
+}
+
+/// How a curve is stroked.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Stroke {
+    /// A solid line.
+    Solid,
+    /// A dashed line (references, simulator replays).
+    Dashed,
+    /// A wide translucent line, so that a dashed curve drawn on top stays visible where
+    /// the two coincide (the solver under the simulator).
+    Wide,
 }
 
 /// One panel: a caption, the unit-bearing y-axis description and its curves.
@@ -105,6 +120,7 @@ fn draw_figure<DB: DrawingBackend>(
                 .iter()
                 .flat_map(|c| c.points.iter().map(|p| &p.1)),
         );
+        let y_span = y.end - y.start;
         let mut chart = ChartBuilder::on(&plot_area)
             .caption(&panel.caption, (FAMILY, LABEL_SIZE).into_font().color(&INK))
             .margin(6)
@@ -122,21 +138,28 @@ fn draw_figure<DB: DrawingBackend>(
             .light_line_style(RGBColor(240, 240, 240))
             .x_labels(10)
             .y_labels(6)
+            .max_light_lines(4)
+            .x_label_formatter(&|v| tick(*v, t_end))
+            .y_label_formatter(&|v| tick(*v, y_span))
             .draw()?;
         chart.draw_series(spec.stance.iter().map(|&(a, b)| {
             Rectangle::new([(a, y.start), (b, y.end)], BLACK.mix(STANCE_ALPHA).filled())
         }))?;
         for c in &panel.curves {
-            let style = c.color.stroke_width(CURVE_WIDTH);
-            if c.dashed {
-                chart.draw_series(DashedLineSeries::new(
-                    c.points.iter().copied(),
-                    DASH.0,
-                    DASH.1,
-                    style,
-                ))?;
-            } else {
-                chart.draw_series(LineSeries::new(c.points.iter().copied(), style))?;
+            let points = c.points.iter().copied();
+            match c.stroke {
+                Stroke::Solid => {
+                    let style = c.color.stroke_width(CURVE_WIDTH);
+                    chart.draw_series(LineSeries::new(points, style))?;
+                }
+                Stroke::Wide => {
+                    let style = c.color.mix(WIDE_ALPHA).stroke_width(WIDE_WIDTH);
+                    chart.draw_series(LineSeries::new(points, style))?;
+                }
+                Stroke::Dashed => {
+                    let style = c.color.stroke_width(CURVE_WIDTH);
+                    chart.draw_series(DashedLineSeries::new(points, DASH.0, DASH.1, style))?;
+                }
             }
         }
         let (left, top) = chart.backend_coord(&(0.0, y.end));
@@ -170,12 +193,17 @@ fn draw_legend<DB: DrawingBackend>(
     let mut y = 44;
     for c in &panel.curves {
         let style = c.color.stroke_width(CURVE_WIDTH + 1);
-        if c.dashed {
-            for (a, b) in [(4, 14), (19, 29), (34, 40)] {
-                area.draw(&PathElement::new(vec![(a, y), (b, y)], style))?;
+        match c.stroke {
+            Stroke::Solid => area.draw(&PathElement::new(vec![(4, y), (40, y)], style))?,
+            Stroke::Wide => area.draw(&PathElement::new(
+                vec![(4, y), (40, y)],
+                c.color.mix(WIDE_ALPHA).stroke_width(WIDE_WIDTH),
+            ))?,
+            Stroke::Dashed => {
+                for (a, b) in [(4, 14), (19, 29), (34, 40)] {
+                    area.draw(&PathElement::new(vec![(a, y), (b, y)], style))?;
+                }
             }
-        } else {
-            area.draw(&PathElement::new(vec![(4, y), (40, y)], style))?;
         }
         area.draw(&Text::new(c.label.clone(), (48, y), font.clone()))?;
         y += row;

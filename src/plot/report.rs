@@ -151,7 +151,7 @@ fn section(entry: &ReportEntry, sub: &str, index: usize) -> Result<String, PlotE
     let compare = if entry.replay.is_some() {
         format!(
             "<figure><img src=\"{sub}/{COMPARE_STEM}.svg\" alt=\"solver vs simulator, {task}\">\
-             <figcaption>Solver (solid) vs simulator replay of the same controls (dashed); \
+             <figcaption>Solver (wide, light) vs simulator replay of the same controls (dashed); \
              max deviation {dev} (m or rad).</figcaption></figure>\n",
             task = escape_html(&sol.task),
             dev = opt(entry.replay_deviation),

@@ -31,6 +31,10 @@ pub(crate) const LINK2: RGBColor = RGBColor(148, 103, 189);
 pub(crate) const STANCE_ALPHA: f64 = 0.10;
 /// Stroke width of data curves, px.
 pub(crate) const CURVE_WIDTH: u32 = 2;
+/// Stroke width of a wide translucent curve under a dashed one, px.
+pub(crate) const WIDE_WIDTH: u32 = 6;
+/// Opacity of a wide translucent curve.
+pub(crate) const WIDE_ALPHA: f64 = 0.35;
 /// Dash and gap length of reference / simulator curves, px.
 pub(crate) const DASH: (u32, u32) = (7, 5);
 

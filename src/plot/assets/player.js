@@ -1,4 +1,4 @@
-// hopper animation player: drives every <div class="hopper-player"> on the page.
+// hopper animation player: drives every element of class hopper-player on the page.
 // Data (JSON in script.hp-data): t (s), stance, foot/knee/hip/com (m, world, y up),
 // arrow (m, the scaled and clipped contact-force arrow), force (N), weight (N),
 // panels (px geometry of the figure's plotting areas, for the time cursor).

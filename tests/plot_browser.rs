@@ -1,0 +1,231 @@
+//! Headless-browser test of the HTML player and the report (Debian package `chromium`).
+//!
+//! Loads the pages from `file://` with `?t=<seconds>` (which the player applies exactly as a
+//! slider move, through the slider's `input` event), dumps the DOM after the scripts ran and
+//! checks: no console message at all, every player initialised, and the leg's drawing at the
+//! knot of that time equal to PROBLEM.md §1's kinematics — and different at other times.
+//! Without a browser the test fails when `CI` is set and otherwise says it did not run.
+
+mod plot_support;
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+use std::time::{Duration, Instant};
+
+use hopper::plot::animation_html::write_animation_html;
+use hopper::plot::report::{ReportEntry, write_report};
+use plot_support::{back_flip, leg, out_dir, vertical_hop};
+
+/// The browser: `$HOPPER_CHROMIUM`, else the first of chromium / chromium-browser /
+/// google-chrome on `PATH`.
+fn find_browser() -> Option<PathBuf> {
+    if let Some(p) = std::env::var_os("HOPPER_CHROMIUM") {
+        return Some(PathBuf::from(p));
+    }
+    let path = std::env::var_os("PATH")?;
+    std::env::split_paths(&path)
+        .flat_map(|dir| {
+            ["chromium", "chromium-browser", "google-chrome"].map(|name| dir.join(name))
+        })
+        .find(|p| p.is_file())
+}
+
+/// The browser, or `None` after saying why the test does not run (panics under CI).
+fn browser_or_skip() -> Option<PathBuf> {
+    let found = find_browser();
+    if found.is_none() {
+        if std::env::var_os("CI").is_some() {
+            panic!("CI is set but no chromium was found (apt-get install -y chromium)");
+        }
+        eprintln!(
+            "plot_browser: NOT RUN — no chromium on PATH (apt-get install -y chromium, \
+             or set HOPPER_CHROMIUM); set CI=1 to make this a failure"
+        );
+    }
+    found
+}
+
+/// Loads `page?t=<t>` headless and returns (dumped DOM, console lines from stderr).
+/// Output goes to files in `work` (a pipe would fill up and stall the browser).
+fn dump(browser: &Path, page: &Path, t: f64, work: &Path) -> (String, Vec<String>) {
+    let _ = std::fs::remove_dir_all(work);
+    std::fs::create_dir_all(work).unwrap();
+    let (out_path, err_path) = (work.join("dom.html"), work.join("stderr.txt"));
+    let url = format!("file://{}?t={t}", page.canonicalize().unwrap().display());
+    let mut child = Command::new(browser)
+        .args([
+            "--headless",
+            "--no-sandbox",
+            "--disable-gpu",
+            "--no-first-run",
+            "--disable-background-networking",
+            "--disable-component-update",
+            "--disable-sync",
+            "--disable-quic",
+            "--enable-logging=stderr",
+            "--v=0",
+        ])
+        .arg(format!(
+            "--user-data-dir={}",
+            work.join("profile").display()
+        ))
+        .arg("--dump-dom")
+        .arg(&url)
+        .stdin(Stdio::null())
+        .stdout(std::fs::File::create(&out_path).unwrap())
+        .stderr(std::fs::File::create(&err_path).unwrap())
+        .spawn()
+        .expect("cannot start the browser");
+    let deadline = Instant::now() + Duration::from_secs(90);
+    let status = loop {
+        if let Some(status) = child.try_wait().unwrap() {
+            break status;
+        }
+        if Instant::now() > deadline {
+            let _ = child.kill();
+            let _ = child.wait();
+            panic!("browser did not finish within 90 s on {url}");
+        }
+        std::thread::sleep(Duration::from_millis(100));
+    };
+    let stderr = std::fs::read_to_string(&err_path).unwrap();
+    assert!(status.success(), "browser failed ({status}): {stderr}");
+    let console = stderr
+        .lines()
+        .filter(|l| l.contains("CONSOLE"))
+        .map(str::to_string)
+        .collect();
+    (std::fs::read_to_string(&out_path).unwrap(), console)
+}
+
+/// The `i`-th leg drawing of a dumped page: (link 1 line, link 2 line, com) coordinates.
+fn drawn_leg(dom: &str, i: usize) -> ([f64; 4], [f64; 4], [f64; 2]) {
+    let start = dom
+        .match_indices("<svg class=\"hp-leg\"")
+        .nth(i)
+        .expect("no leg svg")
+        .0;
+    let end = start + dom[start..].find("</svg>").unwrap() + 6;
+    let doc = roxmltree::Document::parse(&dom[start..end]).unwrap();
+    let node = |class: &str| {
+        doc.descendants()
+            .find(|n| n.attribute("class") == Some(class))
+            .unwrap_or_else(|| panic!("no {class}"))
+    };
+    let num = |n: roxmltree::Node, a: &str| -> f64 {
+        n.attribute(a)
+            .unwrap_or_else(|| panic!("{a} not set by the script"))
+            .parse()
+            .unwrap()
+    };
+    let line = |class: &str| {
+        let n = node(class);
+        [num(n, "x1"), num(n, "y1"), num(n, "x2"), num(n, "y2")]
+    };
+    let com = node("hp-com");
+    (
+        line("hp-link1"),
+        line("hp-link2"),
+        [num(com, "cx"), num(com, "cy")],
+    )
+}
+
+fn cursor_x(dom: &str) -> f64 {
+    let i = dom.find("class=\"hp-cursor\"").expect("no cursor");
+    let tag_start = dom[..i].rfind('<').unwrap();
+    let tag = &dom[tag_start..tag_start + dom[tag_start..].find('>').unwrap()];
+    let v = tag
+        .split("x1=\"")
+        .nth(1)
+        .expect("cursor x1")
+        .split('"')
+        .next()
+        .unwrap();
+    v.parse().unwrap()
+}
+
+fn close(a: f64, b: f64) -> bool {
+    (a - b).abs() < 1e-5
+}
+
+#[test]
+fn player_draws_the_leg_of_the_slider_time_without_console_errors() {
+    let Some(browser) = browser_or_skip() else {
+        return;
+    };
+    let sol = vertical_hop();
+    let dir = out_dir("browser_player");
+    let page = write_animation_html(&sol, &dir.join("animation.html")).unwrap();
+    let mut seen = Vec::new();
+    for (t, k) in [(0.0, 0), (0.15, 15), (0.304, 30)] {
+        let (dom, console) = dump(&browser, &page, t, &dir.join("chromium"));
+        assert!(
+            console.is_empty(),
+            "console output at t = {t}: {console:#?}"
+        );
+        assert!(
+            dom.contains("data-ready=\"1\""),
+            "player did not initialise at t = {t}"
+        );
+        assert!(
+            dom.contains(&format!("data-knot=\"{k}\"")),
+            "wrong knot at t = {t}"
+        );
+        let (l1, l2, com) = drawn_leg(&dom, 0);
+        let [foot, knee, hip, c] = leg(&sol, k);
+        let want1 = [foot[0], foot[1], knee[0], knee[1]];
+        let want2 = [knee[0], knee[1], hip[0], hip[1]];
+        for i in 0..4 {
+            assert!(
+                close(l1[i], want1[i]) && close(l2[i], want2[i]),
+                "t = {t}: {l1:?} {l2:?}"
+            );
+        }
+        assert!(
+            close(com[0], c[0]) && close(com[1], c[1]),
+            "t = {t}: com {com:?}"
+        );
+        seen.push((l2, cursor_x(&dom)));
+    }
+    // Moving the slider moves the leg and the figure's time cursor.
+    assert_ne!(seen[0].0, seen[1].0);
+    assert!(
+        seen[0].1 < seen[1].1 && seen[1].1 < seen[2].1,
+        "cursor x {:?}",
+        seen
+    );
+}
+
+#[test]
+fn report_initialises_every_player_without_console_errors() {
+    let Some(browser) = browser_or_skip() else {
+        return;
+    };
+    let dir = out_dir("browser_report");
+    let (hop, flip) = (vertical_hop(), back_flip());
+    let entries = vec![
+        ReportEntry {
+            solution: hop.clone(),
+            replay: None,
+            replay_deviation: None,
+        },
+        ReportEntry {
+            solution: flip.clone(),
+            replay: Some(flip.clone()),
+            replay_deviation: Some(0.0),
+        },
+    ];
+    let index = write_report(&dir, &entries).unwrap();
+    let (dom, console) = dump(&browser, &index, 0.2, &dir.join("chromium"));
+    assert!(console.is_empty(), "console output: {console:#?}");
+    assert_eq!(dom.matches("data-ready=\"1\"").count(), 2);
+    assert_eq!(dom.matches("data-knot=\"20\"").count(), 2);
+    for (i, sol) in [&hop, &flip].into_iter().enumerate() {
+        let (_, l2, _) = drawn_leg(&dom, i);
+        let [_, knee, hip, _] = leg(sol, 20);
+        assert!(
+            close(l2[0], knee[0]) && close(l2[3], hip[1]),
+            "player {i}: {l2:?}"
+        );
+    }
+}
