@@ -16,7 +16,7 @@ use crate::plot::markup::num;
 use crate::plot::panels::ensure_parent;
 use crate::plot::scene::Scene;
 use crate::plot::series::checked;
-use crate::plot::style::{FAINT, INK, LINK1, LINK2, ORANGE, TICK_SIZE};
+use crate::plot::style::{FAINT, INK, LINK1, LINK2, ORANGE, RED, TICK_SIZE};
 
 /// File name that the report uses for the GIF.
 pub const GIF_FILE: &str = "animation.gif";
@@ -115,7 +115,8 @@ const HEADER: u32 = 46;
 
 /// Writes the animation of `sol` to `path` (creating its directory) and returns what it
 /// wrote. The scene is drawn to scale (equal metres per pixel on both axes), the view box
-/// holding every frame; stance frames draw the foot as a filled square on the ground.
+/// holding every frame; stance frames draw the foot as a red square, flight frames as a
+/// black dot.
 ///
 /// # Errors
 /// [`PlotError::Option`] for out-of-range options, [`PlotError::Solution`] if `sol` is
@@ -230,7 +231,7 @@ fn draw_frame<DB: DrawingBackend>(
         let r = joint_r;
         root.draw(&Rectangle::new(
             [(foot.0 - r, foot.1 - r), (foot.0 + r, foot.1 + r)],
-            INK.filled(),
+            RED.filled(),
         ))?;
     } else {
         root.draw(&Circle::new(foot, joint_r, INK.filled()))?;
@@ -330,8 +331,10 @@ mod tests {
 
     #[test]
     fn options_out_of_range_are_named() {
-        let mut o = GifOptions::default();
-        o.frame_stride = 0;
+        let o = GifOptions {
+            frame_stride: 0,
+            ..GifOptions::default()
+        };
         assert!(
             matches!(o.validate(), Err(PlotError::Option { field, .. }) if field == "frame_stride")
         );

@@ -106,8 +106,8 @@ pub(crate) fn player_fragment(
         serde_json::to_string(&data).map_err(|e| PlotError::draw(Path::new(HTML_FILE), e))?;
     let [x0, x1, y0, y1] = scene.view;
     let leg = (sol.params.l1 + sol.params.l2).abs().max(1e-6);
-    let joint_r = 0.035 * leg;
-    let head = 0.09 * leg;
+    let joint_r = 0.022 * leg;
+    let head = 0.05 * leg;
     let trace_all: Vec<String> = frames
         .iter()
         .map(|f| format!("{},{}", r6(f.pts.com[0]), r6(f.pts.com[1])))
@@ -126,8 +126,8 @@ pub(crate) fn player_fragment(
 <div class="hp-stage">
 <svg class="hp-leg" xmlns="http://www.w3.org/2000/svg" viewBox="{vx} {vy} {vw} {vh}" width="440" height="{ph}" role="img" aria-label="animation of the leg, {task}">
 <defs><marker id="hp-arrow-{index}" markerUnits="userSpaceOnUse" markerWidth="{head}" markerHeight="{head}" viewBox="0 0 10 10" refX="8" refY="5" orient="auto"><path d="M0,0 L10,5 L0,10 z" fill="#ff7f0e"/></marker></defs>
-<rect class="hp-ground" x="{vx}" y="0" width="{vw}" height="{gh}"/>
-<line class="hp-surface" x1="{vx}" y1="0" x2="{x1}" y2="0"/>
+<rect class="hp-ground" x="{gx0}" y="0" width="{gw}" height="{gh}"/>
+<line class="hp-surface" x1="{gx0}" y1="0" x2="{gx1}" y2="0"/>
 <g transform="scale(1,-1)">
 <polyline class="hp-trace-all" points="{trace_all}"/>
 <polyline class="hp-trace" points=""/>
@@ -142,7 +142,7 @@ pub(crate) fn player_fragment(
 </svg>
 <div class="hp-readout"></div>
 <div class="hp-controls"><button type="button" class="hp-play">Play</button><input type="range" class="hp-slider" min="0" max="{last}" step="1" value="0" aria-label="knot"><label>speed <select class="hp-speed">{speeds}</select></label></div>
-<div class="hp-readout-note">arrow: contact force on the foot, one body weight (m1+m2)g = one leg length; orange: centre-of-mass trace</div>
+<div class="hp-readout-note">arrow: contact force on the foot, one body weight (m1+m2)g = one leg length; orange: centre-of-mass trace; red foot: stance</div>
 </div>
 <div class="hp-figure">{svg_fig}</div>
 <script type="application/json" class="hp-data">{json}</script>
@@ -152,8 +152,10 @@ pub(crate) fn player_fragment(
         vw = r6(x1 - x0),
         vh = r6(y1 - y0),
         ph = ((440.0 * (y1 - y0) / (x1 - x0)).round() as i64).clamp(150, 900),
-        gh = r6((-y0).max(0.0)),
-        x1 = r6(x1),
+        gh = r6((-y0).max(0.0) + 10.0 * (y1 - y0)),
+        gx0 = r6(x0 - 10.0 * (x1 - x0)),
+        gx1 = r6(x1 + 10.0 * (x1 - x0)),
+        gw = r6(21.0 * (x1 - x0)),
         task = escape_html(&sol.task),
         joint_r = r6(joint_r),
         com_r = r6(0.8 * joint_r),

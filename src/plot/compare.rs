@@ -19,8 +19,8 @@ pub const COMPARE_STEM: &str = "solver_vs_simulator";
 /// returns their paths (SVG first).
 ///
 /// `sol` is the optimizer's trajectory, `replay` the simulator's rollout of `sol`'s controls
-/// from the same initial state (same knots, modes and time step). Three panels over t [s]:
-/// x, y of link 1's centre [m]; θ1, θ2 [rad]; λx, λy [N]; the solver wide and translucent,
+/// from the same initial state (same knots, modes and time step). Three panels over t (s):
+/// x, y of link 1's centre (m); θ1, θ2 (rad); λx, λy (N); the solver wide and translucent,
 /// the simulator dashed on top, each panel captioned with the largest absolute difference of its curves.
 ///
 /// # Errors
@@ -68,12 +68,10 @@ fn max_gap(a: &[(f64, f64)], b: &[(f64, f64)]) -> f64 {
         .fold(0.0, f64::max)
 }
 
-fn pair_panel(
-    caption: &str,
-    y_desc: &str,
-    unit: &str,
-    series: [(&str, RGBColor, Vec<(f64, f64)>, Vec<(f64, f64)>); 2],
-) -> Panel {
+/// One quantity of a comparison panel: name, colour, solver points, simulator points.
+type Pair<'a> = (&'a str, RGBColor, Vec<(f64, f64)>, Vec<(f64, f64)>);
+
+fn pair_panel(caption: &str, y_desc: &str, unit: &str, series: [Pair<'_>; 2]) -> Panel {
     let gap = series
         .iter()
         .map(|(_, _, a, b)| max_gap(a, b))

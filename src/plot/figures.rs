@@ -16,9 +16,9 @@ pub const TRAJECTORY_STEM: &str = "trajectory";
 /// Writes `dir/trajectory.svg` and `dir/trajectory.png` (900 × 970 px) for `sol`, creating
 /// `dir`, and returns their paths (SVG first).
 ///
-/// Four panels over time t [s]: x and y of link 1's centre [m]; θ1 and θ2 [rad, from +y,
-/// counter-clockwise positive]; the contact force λx, λy on the foot [N]; the torques τ1, τ2
-/// [N·m]. The reference trajectory is overlaid dashed on the first two; forces and torques
+/// Four panels over time t (s): x and y of link 1's centre (m); θ1 and θ2 (rad, from +y,
+/// counter-clockwise positive); the contact force λx, λy on the foot (N); the torques τ1, τ2
+/// (N·m). The reference trajectory is overlaid dashed on the first two; forces and torques
 /// are drawn constant over their step. Stance phases are shaded, and the title carries the
 /// task, solver status, iterations and cost.
 ///
