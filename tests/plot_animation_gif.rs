@@ -64,19 +64,19 @@ fn save_strip(path: &std::path::Path, w: u16, h: u16, frames: &[&Vec<u8>]) {
 
 #[test]
 fn default_gif_of_a_flip_stays_small() {
-    let sol = back_flip(); // 52 knots
+    let sol = back_flip(); // 100 knots, as the paper's flips
     let dir = out_dir("gif_flip");
     let info = write_animation_gif(&sol, &dir.join("flip.gif"), &GifOptions::default()).unwrap();
-    // Knots 0, 4, …, 48 and the last knot 51.
-    assert_eq!(info.frame_knots.len(), 14);
-    assert_eq!(info.frame_knots.last(), Some(&51));
+    // Knots 0, 4, …, 96 and the last knot 99.
+    assert_eq!(info.frame_knots.len(), 26);
+    assert_eq!(info.frame_knots.last(), Some(&99));
     let (w, h, frames, _) = decode(&info.path);
-    assert_eq!(frames.len(), 14);
+    assert_eq!(frames.len(), 26);
     save_strip(
         &dir.join("frames.png"),
         w,
         h,
-        &[&frames[0], &frames[5], &frames[8], &frames[13]],
+        &[&frames[0], &frames[9], &frames[14], &frames[25]],
     );
     let size = std::fs::metadata(&info.path).unwrap().len();
     assert!(size < 2_000_000, "GIF is {size} bytes");

@@ -8,6 +8,7 @@
 
 mod plot_support;
 
+use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
@@ -37,7 +38,10 @@ fn browser_or_skip() -> Option<PathBuf> {
         if std::env::var_os("CI").is_some() {
             panic!("CI is set but no chromium was found (apt-get install -y chromium)");
         }
-        eprintln!(
+        // Written to the real stderr, past the test harness's output capture, so that it
+        // shows in a normal `cargo test` run.
+        let _ = writeln!(
+            std::io::stderr(),
             "plot_browser: NOT RUN — no chromium on PATH (apt-get install -y chromium, \
              or set HOPPER_CHROMIUM); set CI=1 to make this a failure"
         );

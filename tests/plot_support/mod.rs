@@ -157,9 +157,10 @@ pub fn vertical_hop() -> SolutionFile {
     hop("vertical-hop", 10, 20, 10, 0.2, 0.0)
 }
 
-/// A back flip: a full counter-clockwise turn in flight.
+/// A back flip on the paper's grid (30 stance, 50 flight, 20 stance knots): a full
+/// counter-clockwise turn in flight.
 pub fn back_flip() -> SolutionFile {
-    hop("back-flip", 12, 30, 10, 0.375, 2.0 * std::f64::consts::PI)
+    hop("back-flip", 30, 50, 20, 0.375, 2.0 * std::f64::consts::PI)
 }
 
 /// The leg's points at knot k, computed here from PROBLEM.md §1 independently of the crate:
