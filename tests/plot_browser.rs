@@ -4,6 +4,7 @@
 //! slider move, through the slider's `input` event), dumps the DOM after the scripts ran and
 //! checks: no console message at all, every player initialised, and the leg's drawing at the
 //! knot of that time equal to PROBLEM.md §1's kinematics — and different at other times.
+//! Playback is checked by loading the page without `?t` under a virtual-time budget.
 //! Without a browser the test fails when `CI` is set and otherwise says it did not run.
 
 mod plot_support;
@@ -50,12 +51,23 @@ fn browser_or_skip() -> Option<PathBuf> {
 }
 
 /// Loads `page?t=<t>` headless and returns (dumped DOM, console lines from stderr).
-/// Output goes to files in `work` (a pipe would fill up and stall the browser).
 fn dump(browser: &Path, page: &Path, t: f64, work: &Path) -> (String, Vec<String>) {
+    dump_url(browser, page, &format!("?t={t}"), &[], work)
+}
+
+/// Loads `page<query>` headless with `extra` flags and returns (dumped DOM, console lines
+/// from stderr). Output goes to files in `work` (a pipe would fill up and stall the browser).
+fn dump_url(
+    browser: &Path,
+    page: &Path,
+    query: &str,
+    extra: &[&str],
+    work: &Path,
+) -> (String, Vec<String>) {
     let _ = std::fs::remove_dir_all(work);
     std::fs::create_dir_all(work).unwrap();
     let (out_path, err_path) = (work.join("dom.html"), work.join("stderr.txt"));
-    let url = format!("file://{}?t={t}", page.canonicalize().unwrap().display());
+    let url = format!("file://{}{query}", page.canonicalize().unwrap().display());
     let mut child = Command::new(browser)
         .args([
             "--headless",
@@ -69,6 +81,7 @@ fn dump(browser: &Path, page: &Path, t: f64, work: &Path) -> (String, Vec<String
             "--enable-logging=stderr",
             "--v=0",
         ])
+        .args(extra)
         .arg(format!(
             "--user-data-dir={}",
             work.join("profile").display()
@@ -197,6 +210,34 @@ fn player_draws_the_leg_of_the_slider_time_without_console_errors() {
         seen[0].1 < seen[1].1 && seen[1].1 < seen[2].1,
         "cursor x {:?}",
         seen
+    );
+}
+
+#[test]
+fn player_page_plays_on_its_own() {
+    let Some(browser) = browser_or_skip() else {
+        return;
+    };
+    let sol = vertical_hop();
+    let dir = out_dir("browser_autoplay");
+    let page = write_animation_html(&sol, &dir.join("animation.html")).unwrap();
+    // Without ?t the page starts playing; give it a second of virtual time.
+    let budget = ["--virtual-time-budget=1000"];
+    let (dom, console) = dump_url(&browser, &page, "", &budget, &dir.join("chromium"));
+    assert!(console.is_empty(), "console output: {console:#?}");
+    assert!(dom.contains("class=\"hp-play\">Pause<"), "not playing");
+    let knot: usize = dom
+        .split("data-knot=\"")
+        .nth(1)
+        .and_then(|r| r.split('"').next())
+        .and_then(|v| v.parse().ok())
+        .expect("no data-knot");
+    assert!(knot > 0, "playback did not advance");
+    let (l1, _, _) = drawn_leg(&dom, 0);
+    let [foot, knee, ..] = leg(&sol, knot);
+    assert!(
+        close(l1[0], foot[0]) && close(l1[3], knee[1]),
+        "knot {knot}: {l1:?}"
     );
 }
 

@@ -20,6 +20,10 @@ fn report_holds_every_task_and_links_only_local_files_that_exist() {
     let mut replay = dyn_sol.clone();
     replay.solver.status = "simulated".into();
     replay.x[10][2] += 1e-9;
+    let mut flip = back_flip();
+    let mut options = std::collections::BTreeMap::new();
+    options.insert("unilateral".to_string(), serde_json::Value::Bool(true));
+    flip.options = Some(options);
     let entries = vec![
         ReportEntry {
             solution: dyn_sol,
@@ -32,7 +36,7 @@ fn report_holds_every_task_and_links_only_local_files_that_exist() {
             replay_deviation: None,
         },
         ReportEntry {
-            solution: back_flip(),
+            solution: flip,
             replay: None,
             replay_deviation: None,
         },
@@ -70,6 +74,7 @@ fn report_holds_every_task_and_links_only_local_files_that_exist() {
         "0.004000",
         "—",
         "hopper — results",
+        "actuation: seed; h = 0.01 s; 100 knots; options: unilateral = true",
     ] {
         assert!(html.contains(needle), "report lacks {needle:?}");
     }

@@ -96,7 +96,7 @@ padding-top: 16px; }\n\
 table.facts { border-collapse: collapse; font-size: 14px; margin: 8px 0; }\n\
 table.facts th, table.facts td { border: 1px solid #ccc; padding: 3px 8px; text-align: right; }\n\
 table.facts th { background: #eee; } table.facts td:first-child { text-align: left; }\n\
-.links { font-size: 14px; } figure { margin: 12px 0; } figure img { max-width: 900px; width: 100%; }\n\
+.links, .setup { font-size: 14px; } figure { margin: 12px 0; } figure img { max-width: 900px; width: 100%; }\n\
 .hp-readout-note { font-size: 12px; color: #666; margin-top: 4px; }\n";
 
 const INTRO: &str = "<p>Trajectories of the planar two-link hopper (PROBLEM.md): for each task \
@@ -144,6 +144,21 @@ fn summary_row(entry: &ReportEntry, sub: &str) -> String {
     )
 }
 
+/// Actuation model, time step and any task options beyond the paper, as one line.
+fn setup(sol: &SolutionFile) -> String {
+    let mut out = format!(
+        "actuation: {}; h = {} s; {} knots",
+        sol.params.actuation,
+        sol.params.h,
+        sol.num_knots()
+    );
+    if let Some(options) = sol.options.as_ref().filter(|o| !o.is_empty()) {
+        let list: Vec<String> = options.iter().map(|(k, v)| format!("{k} = {v}")).collect();
+        out.push_str(&format!("; options: {}", list.join(", ")));
+    }
+    out
+}
+
 fn section(entry: &ReportEntry, sub: &str, index: usize) -> Result<String, PlotError> {
     let sol = &entry.solution;
     let s = &sol.solver;
@@ -165,7 +180,7 @@ fn section(entry: &ReportEntry, sub: &str, index: usize) -> Result<String, PlotE
         String::new()
     };
     Ok(format!(
-        "<h2 id=\"task-{sub}\">{task}</h2>\n<p>{desc}</p>\n\
+        "<h2 id=\"task-{sub}\">{task}</h2>\n<p>{desc}</p>\n<p class=\"setup\">{setup}</p>\n\
          <table class=\"facts\"><tr><th>solver</th><th>status</th><th>iterations</th><th>cost</th>\
          <th>max constraint violation</th><th>dual infeasibility</th><th>solve time [s]</th>\
          <th>replay deviation [m or rad]</th><th>knots</th></tr>\n\
@@ -177,6 +192,7 @@ fn section(entry: &ReportEntry, sub: &str, index: usize) -> Result<String, PlotE
          <a href=\"{sub}/{TRAJECTORY_STEM}.svg\">figure (SVG)</a>{replay_link}</p>\n{compare}",
         task = escape_html(&sol.task),
         desc = escape_html(describe(&sol.task)),
+        setup = escape_html(&setup(sol)),
         name = escape_html(&s.name),
         status = escape_html(&s.status),
         it = s
