@@ -58,12 +58,12 @@ fn player_page_is_self_contained_and_carries_the_leg_of_every_knot() {
         }
         assert!((data["t"][k].as_f64().unwrap() - 0.01 * k as f64).abs() < 1e-9);
     }
-    // Body weight (m1+m2)g = one leg length; stance force λ_{k−1} at knot k.
+    // Body weight (m1+m2)g = half a leg length (1 m); stance force λ_{k−1} at knot k.
     let weight = data["weight"].as_f64().unwrap();
     assert!((weight - 2.0 * 9.81).abs() < 1e-12);
     let k = 5;
     let arrow_y = data["arrow"][k][1].as_f64().unwrap();
-    assert!((arrow_y - sol.lambda[k - 1][1] / weight * 2.0).abs() < 1e-5);
+    assert!((arrow_y - sol.lambda[k - 1][1] / weight * 1.0).abs() < 1e-5);
     // The landing impulse (8 body weights) is clipped to 1.5 leg lengths.
     let landing = 30;
     let a = &data["arrow"][landing];

@@ -1,5 +1,5 @@
 //! The leg as an animated GIF: both links to scale with equal axis units, foot, knee and hip,
-//! the ground, the contact force as an arrow (one body weight = one leg length), the centre
+//! the ground, the contact force as an arrow (one body weight = half a leg length), the centre
 //! of mass trace and a time stamp.
 
 use std::path::{Path, PathBuf};

@@ -142,7 +142,7 @@ pub(crate) fn player_fragment(
 </svg>
 <div class="hp-readout"></div>
 <div class="hp-controls"><button type="button" class="hp-play">Play</button><input type="range" class="hp-slider" min="0" max="{last}" step="1" value="0" aria-label="knot"><label>speed <select class="hp-speed">{speeds}</select></label></div>
-<div class="hp-readout-note">arrow: contact force on the foot, one body weight (m1+m2)g = one leg length; orange: centre-of-mass trace; red foot: stance</div>
+<div class="hp-readout-note">arrow: contact force on the foot, one body weight (m1+m2)g = half a leg length (l1+l2)/2; orange: centre-of-mass trace; red foot: stance</div>
 </div>
 <div class="hp-figure">{svg_fig}</div>
 <script type="application/json" class="hp-data">{json}</script>

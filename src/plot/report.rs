@@ -96,8 +96,7 @@ padding-top: 16px; }\n\
 table.facts { border-collapse: collapse; font-size: 14px; margin: 8px 0; }\n\
 table.facts th, table.facts td { border: 1px solid #ccc; padding: 3px 8px; text-align: right; }\n\
 table.facts th { background: #eee; } table.facts td:first-child { text-align: left; }\n\
-.links, .setup { font-size: 14px; } figure { margin: 12px 0; } figure img { max-width: 900px; width: 100%; }\n\
-.hp-readout-note { font-size: 12px; color: #666; margin-top: 4px; }\n";
+.links, .setup { font-size: 14px; } figure { margin: 12px 0; } figure img { max-width: 900px; width: 100%; }\n";
 
 const INTRO: &str = "<p>Trajectories of the planar two-link hopper (PROBLEM.md): for each task \
 the optimized motion, drawn to scale, beside its time series (stance phases shaded, the \

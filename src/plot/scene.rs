@@ -5,6 +5,9 @@ use crate::io::{ModeName, SolutionFile};
 use crate::plot::kinematics::{LegPoints, Point, leg_points};
 use crate::plot::series::force_at_knot;
 
+/// Arrow length of one body weight (m1 + m2)·g, in leg lengths (l1 + l2).
+pub(crate) const ARROW_LEGS_PER_WEIGHT: f64 = 0.5;
+
 /// Longest drawn force arrow, in leg lengths; longer forces are clipped to it (and their
 /// magnitude is printed).
 pub(crate) const MAX_ARROW_LEGS: f64 = 1.5;
@@ -29,7 +32,8 @@ pub(crate) struct Scene {
     pub frames: Vec<Frame>,
     /// Body weight (m1 + m2)·g, N.
     pub weight: f64,
-    /// Arrow length per newton, m/N: one body weight is drawn one leg length (l1 + l2) long.
+    /// Arrow length per newton, m/N: one body weight is drawn half a leg length
+    /// ((l1 + l2)/2) long, so that a standing leg's arrow reaches about its knee height.
     pub metres_per_newton: f64,
     /// Longest arrow, m.
     pub max_arrow: f64,
@@ -43,7 +47,11 @@ impl Scene {
         let p = &sol.params;
         let leg = (p.l1 + p.l2).abs().max(1e-6);
         let weight = ((p.m1 + p.m2) * p.g).abs();
-        let metres_per_newton = if weight > 0.0 { leg / weight } else { 0.0 };
+        let metres_per_newton = if weight > 0.0 {
+            ARROW_LEGS_PER_WEIGHT * leg / weight
+        } else {
+            0.0
+        };
         let frames: Vec<Frame> = sol
             .x
             .iter()
