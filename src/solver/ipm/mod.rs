@@ -1,1 +1,74 @@
-//! The native primal-dual interior-point solver (in progress).
+//! The native primal-dual interior-point solver, in the manner of IPOPT (Wächter &
+//! Biegler 2006, "On the implementation of an interior-point filter line-search algorithm
+//! for large-scale nonlinear programming").
+//!
+//! It solves any [`Nlp`](crate::solver::Nlp)
+//!
+//! ```text
+//!     minimize f(x)   subject to   g_L ≤ g(x) ≤ g_U,   x_L ≤ x ≤ x_U
+//! ```
+//!
+//! by adding a slack `s` for every inequality row (`g(x) − s = 0`, `g_L ≤ s ≤ g_U`) and
+//! solving a sequence of barrier problems
+//!
+//! ```text
+//!     minimize φ_μ(x, s) = f(x) − μ Σ ln(x − x_L) − μ Σ ln(x_U − x) − μ Σ ln(s − g_L) − …
+//!     subject to c(x, s) = 0
+//! ```
+//!
+//! for μ → 0 with Newton steps on the primal-dual optimality conditions. The pieces:
+//!
+//! - [`options`]: [`IpmOptions`] (IPOPT's names and defaults) and [`MuStrategy`].
+//! - [`kkt`]: the [`KktSolver`](kkt::KktSolver) trait, the KKT sparsity structure, and
+//!   [`FaerLdlt`](kkt::FaerLdlt), the sparse LDLᵀ on faer with inertia counting.
+//! - `solver`: [`IpmSolver`]: initialization (bound push, least-squares multipliers),
+//!   inertia correction (Algorithm IC), fraction-to-the-boundary rule, filter line search
+//!   with switching condition, Armijo and second-order corrections, monotone barrier
+//!   update, κ_σ safeguard of the bound multipliers.
+//! - `restoration`: the ℓ1 feasibility restoration phase, solved by the same method.
+//! - [`log`]: [`IterationRecord`], one row of IPOPT's iteration log.
+//!
+//! Sign convention (that of [`crate::solver::nlp`]): `∇f + Jᵀy − z_L + z_U = 0` at a
+//! solution, `z_L, z_U ≥ 0`; an inequality active at its upper bound has `y > 0`.
+//!
+//! Convergence is strict (the project's definition): unscaled ‖c‖∞ ≤ `constr_viol_tol`,
+//! unscaled dual infeasibility ≤ `dual_inf_tol`, complementarity ≤ `compl_inf_tol`, and
+//! IPOPT's scaled optimality error E₀ ≤ `tol`.
+//!
+//! ```no_run
+//! # fn demo(nlp: &dyn hopper::solver::Nlp) -> Result<(), hopper::solver::ipm::IpmError> {
+//! use hopper::solver::ipm::{IpmOptions, IpmSolver, IterationRecord};
+//! let mut solver: IpmSolver = IpmSolver::new(nlp, IpmOptions::default())?;
+//! println!("{}", IterationRecord::HEADER);
+//! let result = solver.solve(nlp, None, Some(&mut |rec: &IterationRecord| println!("{rec}")))?;
+//! println!("{} after {} iterations", result.status, result.iterations);
+//! # Ok(()) }
+//! ```
+
+mod assembly;
+mod error;
+mod filter;
+mod iterate;
+pub mod kkt;
+pub mod log;
+pub mod options;
+mod problem;
+mod residuals;
+mod restoration;
+mod solver;
+
+pub use error::IpmError;
+pub use log::{IterationRecord, StepKind};
+pub use options::{IpmOptions, MuStrategy};
+pub use solver::{IpmSolver, WarmStart};
+
+use crate::solver::{Nlp, SolveResult};
+
+/// Builds a solver for `nlp` and solves it once from its initial point, silently.
+///
+/// # Errors
+/// [`IpmError`] for invalid options or an inconsistent problem structure.
+pub fn solve(nlp: &dyn Nlp, options: &IpmOptions) -> Result<SolveResult, IpmError> {
+    let mut solver: IpmSolver = IpmSolver::new(nlp, options.clone())?;
+    solver.solve(nlp, None, None)
+}

@@ -1,0 +1,90 @@
+//! The primal-dual iterate of the interior-point method (and, with the same shape, a
+//! search direction).
+
+use super::problem::Layout;
+
+/// Primal-dual point: variables, slacks, constraint multipliers and bound multipliers.
+///
+/// Bound multipliers are stored compactly, one per finite bound, in the order of the
+/// layout's index lists (`x_lower`, `x_upper`, `s_lower`, `s_upper`).
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct Iterate {
+    /// Variables x (n).
+    pub x: Vec<f64>,
+    /// Slacks s of the inequality rows (ns).
+    pub s: Vec<f64>,
+    /// Constraint multipliers y (m).
+    pub y: Vec<f64>,
+    /// Multipliers of the finite lower variable bounds.
+    pub zl: Vec<f64>,
+    /// Multipliers of the finite upper variable bounds.
+    pub zu: Vec<f64>,
+    /// Multipliers of the finite lower slack bounds.
+    pub vl: Vec<f64>,
+    /// Multipliers of the finite upper slack bounds.
+    pub vu: Vec<f64>,
+}
+
+impl Iterate {
+    /// A zero point of the layout's shape.
+    pub fn zeros(layout: &Layout) -> Self {
+        Self {
+            x: vec![0.0; layout.n],
+            s: vec![0.0; layout.ns()],
+            y: vec![0.0; layout.m],
+            zl: vec![0.0; layout.x_lower.len()],
+            zu: vec![0.0; layout.x_upper.len()],
+            vl: vec![0.0; layout.s_lower.len()],
+            vu: vec![0.0; layout.s_upper.len()],
+        }
+    }
+
+    /// `self.(x, s) = base.(x, s) + alpha · dir.(x, s)`.
+    pub fn set_primal_step(&mut self, base: &Self, alpha: f64, dir: &Self) {
+        axpy_into(&mut self.x, &base.x, alpha, &dir.x);
+        axpy_into(&mut self.s, &base.s, alpha, &dir.s);
+    }
+
+    /// `self.y = base.y + alpha · dir.y`.
+    pub fn set_y_step(&mut self, base: &Self, alpha: f64, dir: &Self) {
+        axpy_into(&mut self.y, &base.y, alpha, &dir.y);
+    }
+
+    /// `self.(zl, zu, vl, vu) = base.(…) + alpha · dir.(…)`.
+    pub fn set_bound_mult_step(&mut self, base: &Self, alpha: f64, dir: &Self) {
+        axpy_into(&mut self.zl, &base.zl, alpha, &dir.zl);
+        axpy_into(&mut self.zu, &base.zu, alpha, &dir.zu);
+        axpy_into(&mut self.vl, &base.vl, alpha, &dir.vl);
+        axpy_into(&mut self.vu, &base.vu, alpha, &dir.vu);
+    }
+
+    /// ‖(x, s)‖∞ of a direction.
+    pub fn primal_inf_norm(&self) -> f64 {
+        inf_norm(&self.x).max(inf_norm(&self.s))
+    }
+
+    /// Sum of the absolute values of all bound multipliers, and their count.
+    pub fn bound_mult_l1(&self) -> (f64, usize) {
+        let sum = l1(&self.zl) + l1(&self.zu) + l1(&self.vl) + l1(&self.vu);
+        (
+            sum,
+            self.zl.len() + self.zu.len() + self.vl.len() + self.vu.len(),
+        )
+    }
+}
+
+fn axpy_into(out: &mut [f64], base: &[f64], alpha: f64, dir: &[f64]) {
+    for ((o, b), d) in out.iter_mut().zip(base).zip(dir) {
+        *o = b + alpha * d;
+    }
+}
+
+/// Largest absolute value of a slice (0 for an empty one).
+pub(crate) fn inf_norm(v: &[f64]) -> f64 {
+    v.iter().fold(0.0f64, |a, x| a.max(x.abs()))
+}
+
+/// Sum of absolute values.
+pub(crate) fn l1(v: &[f64]) -> f64 {
+    v.iter().map(|x| x.abs()).sum()
+}

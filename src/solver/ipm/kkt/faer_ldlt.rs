@@ -1,0 +1,257 @@
+//! A [`KktSolver`] on faer's sparse LDLᵀ without pivoting (AMD fill-reducing ordering).
+//!
+//! faer's sparse LDLᵀ does not pivot, so it is made safe for KKT matrices the way
+//! quasi-definite solvers (Clarabel, OSQP) do it: a tiny static regularization
+//! `−δ_s` on the diagonal of the dual block keeps every structural zero pivot away from
+//! zero, and iterative refinement against the unregularized matrix removes its effect
+//! from the solution. The inertia is counted from the signs of `D`, which is exact by
+//! Sylvester's law whenever the factorization exists; primal pivots below a relative
+//! threshold are reported as zero eigenvalues.
+
+use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
+use faer::sparse::linalg::cholesky::{
+    CholeskySymbolicParams, LdltRef, SymbolicCholesky, SymbolicCholeskyRaw, SymmetricOrdering,
+    factorize_symbolic_cholesky, supernodal::SupernodalLdltRef,
+};
+use faer::sparse::{SparseColMatRef, SymbolicSparseColMat};
+use faer::{Conj, MatMut, Par, Side};
+
+use super::{Inertia, KktError, KktPattern, KktSolver};
+
+/// Static regularization subtracted from the diagonal of the dual block before factoring.
+const STATIC_DUAL_REGULARIZATION: f64 = 1e-10;
+/// A primal pivot with `|d| ≤ ZERO_PIVOT_RELATIVE · (1 + max |K_ii|)` counts as zero.
+const ZERO_PIVOT_RELATIVE: f64 = 1e-14;
+/// Maximum number of iterative-refinement steps per solve.
+const MAX_REFINEMENT_STEPS: usize = 10;
+/// Refinement stops once the relative residual is below this.
+const REFINEMENT_TOLERANCE: f64 = 1e-15;
+
+/// Sparse LDLᵀ KKT solver on faer, with static dual regularization and iterative
+/// refinement. All memory is allocated in [`KktSolver::new`].
+pub struct FaerLdlt {
+    pattern: KktPattern,
+    structure: SymbolicSparseColMat<usize>,
+    symbolic: SymbolicCholesky<usize>,
+    values: Vec<f64>,
+    regularized: Vec<f64>,
+    l_values: Vec<f64>,
+    mem: MemBuffer,
+    diag: Vec<f64>,
+    residual: Vec<f64>,
+    work: Vec<f64>,
+    rhs: Vec<f64>,
+    max_abs: f64,
+    factored: bool,
+}
+
+impl std::fmt::Debug for FaerLdlt {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("FaerLdlt")
+            .field("dim", &self.pattern.dim())
+            .field("nnz", &self.pattern.nnz())
+            .field("factor_len", &self.l_values.len())
+            .field("factored", &self.factored)
+            .finish_non_exhaustive()
+    }
+}
+
+impl FaerLdlt {
+    /// The pivots `D` of the last factorization in factor order (for tests and diagnostics).
+    pub fn pivots(&self) -> &[f64] {
+        &self.diag
+    }
+
+    fn read_pivots(&mut self) {
+        match self.symbolic.raw() {
+            SymbolicCholeskyRaw::Simplicial(s) => {
+                let ptr = s.col_ptr();
+                for (k, d) in self.diag.iter_mut().enumerate() {
+                    *d = self.l_values[ptr[k]];
+                }
+            }
+            SymbolicCholeskyRaw::Supernodal(s) => {
+                let l = SupernodalLdltRef::new(s, &self.l_values);
+                for sn in 0..s.n_supernodes() {
+                    let node = l.supernode(sn);
+                    let start = node.start();
+                    let val = node.val();
+                    for j in 0..val.ncols() {
+                        self.diag[start + j] = val[(j, j)];
+                    }
+                }
+            }
+        }
+    }
+
+    fn count_inertia(&self) -> Inertia {
+        let mut inertia = Inertia::default();
+        let threshold = ZERO_PIVOT_RELATIVE * (1.0 + self.max_abs);
+        let dual = self.pattern.dual_rows();
+        let perm = self.symbolic.perm();
+        for (k, &d) in self.diag.iter().enumerate() {
+            let original = match perm {
+                Some(p) => p.arrays().0[k],
+                None => k,
+            };
+            if !d.is_finite() || (!dual[original] && d.abs() <= threshold) {
+                inertia.zero += 1;
+            } else if d > 0.0 {
+                inertia.positive += 1;
+            } else if d < 0.0 {
+                inertia.negative += 1;
+            } else {
+                inertia.zero += 1;
+            }
+        }
+        inertia
+    }
+
+    fn solve_factored(&mut self, v: &mut [f64]) {
+        let ldlt = LdltRef::new(&self.symbolic, &self.l_values);
+        let stack = MemStack::new(&mut self.mem);
+        let n = v.len();
+        ldlt.solve_in_place_with_conj(
+            Conj::No,
+            MatMut::from_column_major_slice_mut(v, n, 1),
+            Par::Seq,
+            stack,
+        );
+    }
+}
+
+impl KktSolver for FaerLdlt {
+    fn new(pattern: &KktPattern) -> Result<Self, KktError> {
+        let dim = pattern.dim();
+        let structure = SymbolicSparseColMat::new_checked(
+            dim,
+            dim,
+            pattern.col_ptr().to_vec(),
+            None,
+            pattern.row_idx().to_vec(),
+        );
+        let symbolic = factorize_symbolic_cholesky(
+            structure.as_ref(),
+            Side::Upper,
+            SymmetricOrdering::Amd,
+            CholeskySymbolicParams::default(),
+        )
+        .map_err(|e| KktError::Analysis(format!("{e:?}")))?;
+        let req = StackReq::any_of(&[
+            symbolic.factorize_numeric_ldlt_scratch::<f64>(Par::Seq, Default::default()),
+            symbolic.solve_in_place_scratch::<f64>(1, Par::Seq),
+        ]);
+        let mem = MemBuffer::try_new(req).map_err(|e| KktError::OutOfMemory(format!("{e:?}")))?;
+        let l_len = symbolic.len_val();
+        Ok(Self {
+            pattern: pattern.clone(),
+            structure,
+            symbolic,
+            values: vec![0.0; pattern.nnz()],
+            regularized: vec![0.0; pattern.nnz()],
+            l_values: vec![0.0; l_len],
+            mem,
+            diag: vec![0.0; dim],
+            residual: vec![0.0; dim],
+            work: vec![0.0; dim],
+            rhs: vec![0.0; dim],
+            max_abs: 0.0,
+            factored: false,
+        })
+    }
+
+    fn factor(&mut self, values: &[f64]) -> Result<Inertia, KktError> {
+        if values.len() != self.pattern.nnz() {
+            return Err(KktError::Dimension {
+                what: "KKT values",
+                got: values.len(),
+                expected: self.pattern.nnz(),
+            });
+        }
+        self.values.copy_from_slice(values);
+        self.regularized.copy_from_slice(values);
+        self.max_abs = values.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+        for (i, &slot) in self.pattern.diag_slots().iter().enumerate() {
+            if self.pattern.dual_rows()[i] {
+                self.regularized[slot] -= STATIC_DUAL_REGULARIZATION;
+            }
+        }
+        let matrix = SparseColMatRef::new(self.structure.as_ref(), &self.regularized);
+        let stack = MemStack::new(&mut self.mem);
+        let result = self.symbolic.factorize_numeric_ldlt(
+            &mut self.l_values,
+            matrix,
+            Side::Upper,
+            Default::default(),
+            Par::Seq,
+            stack,
+            Default::default(),
+        );
+        match result {
+            Ok(_) => {
+                self.read_pivots();
+                let inertia = self.count_inertia();
+                self.factored = inertia.zero == 0;
+                Ok(inertia)
+            }
+            Err(_) => {
+                self.factored = false;
+                Ok(Inertia {
+                    positive: 0,
+                    negative: 0,
+                    zero: self.pattern.dim(),
+                })
+            }
+        }
+    }
+
+    fn solve(&mut self, rhs: &mut [f64]) -> Result<f64, KktError> {
+        let dim = self.pattern.dim();
+        if rhs.len() != dim {
+            return Err(KktError::Dimension {
+                what: "KKT right-hand side",
+                got: rhs.len(),
+                expected: dim,
+            });
+        }
+        if !self.factored {
+            return Err(KktError::NotFactored);
+        }
+        self.rhs.copy_from_slice(rhs);
+        let b_norm = inf_norm(&self.rhs);
+        let mut solution = std::mem::take(&mut self.work);
+        solution.copy_from_slice(rhs);
+        self.solve_factored(&mut solution);
+        let mut ratio = f64::INFINITY;
+        for _ in 0..=MAX_REFINEMENT_STEPS {
+            self.pattern.mul_vec(&self.values, &solution, &mut self.residual);
+            for (r, b) in self.residual.iter_mut().zip(&self.rhs) {
+                *r = b - *r;
+            }
+            let denom = b_norm + self.max_abs * inf_norm(&solution);
+            let new_ratio = if denom > 0.0 { inf_norm(&self.residual) / denom } else { 0.0 };
+            if !new_ratio.is_finite() {
+                ratio = new_ratio;
+                break;
+            }
+            if new_ratio <= REFINEMENT_TOLERANCE || new_ratio >= 0.9 * ratio {
+                ratio = ratio.min(new_ratio);
+                break;
+            }
+            ratio = new_ratio;
+            let mut correction = std::mem::take(&mut self.residual);
+            self.solve_factored(&mut correction);
+            for (s, c) in solution.iter_mut().zip(&correction) {
+                *s += c;
+            }
+            self.residual = correction;
+        }
+        rhs.copy_from_slice(&solution);
+        self.work = solution;
+        Ok(ratio)
+    }
+}
+
+fn inf_norm(v: &[f64]) -> f64 {
+    v.iter().fold(0.0f64, |a, x| a.max(x.abs()))
+}

@@ -1,0 +1,94 @@
+//! The linear algebra of one interior-point iteration: the symmetric indefinite KKT
+//! matrix, its fixed sparsity structure, and the solvers that factor it and report its
+//! inertia.
+//!
+//! The matrix the algorithm factors is the reduced primal-dual system
+//!
+//! ```text
+//!     [ W + Σ_x + δ_w I      Jᵀ   ] [ Δx ]     [ r_x ]
+//!     [        J           −D_c   ] [ Δy ]  = −[ r_c ]
+//! ```
+//!
+//! of dimension n + m (slacks of inequality constraints are eliminated, they add the
+//! positive diagonal `D_c`). Its inertia must be (n, m, 0) for the step to be a descent
+//! direction of the barrier problem; the inertia correction of the algorithm perturbs
+//! `δ_w` and `D_c` until it is.
+//!
+//! - [`pattern`]: [`KktPattern`], the upper-triangular CSC structure and the scatter map
+//!   from coordinate entries to value slots, built once.
+//! - [`faer_ldlt`]: [`FaerLdlt`], a [`KktSolver`] on faer's sparse LDLᵀ (AMD ordering).
+
+pub mod faer_ldlt;
+pub mod pattern;
+
+pub use faer_ldlt::FaerLdlt;
+pub use pattern::KktPattern;
+
+use thiserror::Error;
+
+/// The inertia of a symmetric matrix: how many eigenvalues are positive, negative and
+/// (numerically) zero. By Sylvester's law it equals the signs of the pivots of any
+/// LDLᵀ factorization.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct Inertia {
+    /// Number of positive eigenvalues.
+    pub positive: usize,
+    /// Number of negative eigenvalues.
+    pub negative: usize,
+    /// Number of zero eigenvalues (pivots that vanished or were too small to trust).
+    pub zero: usize,
+}
+
+/// A failure of a KKT solver that the algorithm cannot repair by regularization.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum KktError {
+    /// The symbolic analysis (ordering, elimination tree) failed.
+    #[error("symbolic analysis of the KKT matrix failed: {0}")]
+    Analysis(String),
+    /// Workspace could not be allocated.
+    #[error("could not allocate the KKT workspace: {0}")]
+    OutOfMemory(String),
+    /// `solve` was called without a successful `factor`.
+    #[error("the KKT matrix has no valid factorization (singular or not factored)")]
+    NotFactored,
+    /// A value array or right-hand side of the wrong length was passed.
+    #[error("{what} has length {got}, expected {expected}")]
+    Dimension {
+        /// Which argument.
+        what: &'static str,
+        /// Its length.
+        got: usize,
+        /// The length the pattern implies.
+        expected: usize,
+    },
+}
+
+/// A direct solver for symmetric quasi-definite-or-indefinite KKT matrices of one fixed
+/// sparsity structure.
+///
+/// The structure is analysed once in [`KktSolver::new`] (fill-reducing ordering, symbolic
+/// factorization, workspace); afterwards [`factor`](KktSolver::factor) and
+/// [`solve`](KktSolver::solve) allocate nothing.
+pub trait KktSolver: Sized + std::fmt::Debug {
+    /// Analyses the structure of `pattern` and allocates all memory.
+    ///
+    /// # Errors
+    /// [`KktError::Analysis`] or [`KktError::OutOfMemory`].
+    fn new(pattern: &KktPattern) -> Result<Self, KktError>;
+
+    /// Factors the matrix whose values, in the slot order of the pattern, are `values`
+    /// (length [`KktPattern::nnz`]) and returns its inertia. A matrix found singular
+    /// reports `zero > 0`; it may then not be solved with.
+    ///
+    /// # Errors
+    /// [`KktError::Dimension`] if `values` has the wrong length.
+    fn factor(&mut self, values: &[f64]) -> Result<Inertia, KktError>;
+
+    /// Solves `K v = rhs` in place with the last factorization, refining iteratively
+    /// against the matrix passed to [`factor`](KktSolver::factor). Returns the final
+    /// relative residual `‖rhs − K v‖∞ / (‖rhs‖∞ + ‖K‖_max ‖v‖∞)`.
+    ///
+    /// # Errors
+    /// [`KktError::NotFactored`] after a failed factorization, [`KktError::Dimension`].
+    fn solve(&mut self, rhs: &mut [f64]) -> Result<f64, KktError>;
+}

@@ -1,0 +1,121 @@
+//! The iteration log: one record per iteration with IPOPT's columns, and a formatter that
+//! prints it exactly in IPOPT's style. The solver prints nothing itself; it hands every
+//! record to the caller's callback.
+
+use std::fmt;
+
+/// How the step that led to an iterate was accepted (IPOPT's character after `alpha_pr`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum StepKind {
+    /// No step yet (iteration 0).
+    Initial,
+    /// Accepted by the Armijo condition on the barrier objective (`f`).
+    FType,
+    /// Accepted by the filter's sufficient decrease in θ or φ (`h`).
+    HType,
+    /// An `f`-type step after a second-order correction (`F`).
+    FTypeSoc,
+    /// An `h`-type step after a second-order correction (`H`).
+    HTypeSoc,
+    /// A negligible step taken in full without line search (`T`).
+    Tiny,
+    /// The iterate returned by the restoration phase (`R`).
+    Restoration,
+}
+
+impl StepKind {
+    /// IPOPT's one-character tag (a blank for the initial point).
+    pub fn tag(self) -> char {
+        match self {
+            StepKind::Initial => ' ',
+            StepKind::FType => 'f',
+            StepKind::HType => 'h',
+            StepKind::FTypeSoc => 'F',
+            StepKind::HTypeSoc => 'H',
+            StepKind::Tiny => 'T',
+            StepKind::Restoration => 'R',
+        }
+    }
+}
+
+/// One row of the iteration log. Residuals are unscaled.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct IterationRecord {
+    /// Iteration number (restoration iterations continue the count).
+    pub iter: usize,
+    /// Whether this iterate belongs to the restoration phase (then the objective is that
+    /// of the restoration problem); printed as an `r` after the iteration number.
+    pub restoration: bool,
+    /// Objective f(x).
+    pub objective: f64,
+    /// Primal infeasibility max |c(x, s)| (∞-norm of the constraint residual with slacks).
+    pub inf_pr: f64,
+    /// Dual infeasibility ‖∇f + Jᵀy − z_L + z_U‖∞ (slack rows included).
+    pub inf_du: f64,
+    /// Barrier parameter μ.
+    pub mu: f64,
+    /// ‖(Δx, Δs)‖∞ of the step that led here (0 at iteration 0).
+    pub d_norm: f64,
+    /// The Hessian perturbation δ_w used for that step, if any.
+    pub regularization: Option<f64>,
+    /// Step size of the bound multipliers.
+    pub alpha_du: f64,
+    /// Step size of the primal variables (and of y).
+    pub alpha_pr: f64,
+    /// How the step was accepted.
+    pub step_kind: StepKind,
+    /// Number of line-search trials (backtracking steps + 1, second-order corrections
+    /// included).
+    pub ls: usize,
+}
+
+impl IterationRecord {
+    /// IPOPT's header line for the log.
+    pub const HEADER: &'static str =
+        "iter    objective    inf_pr   inf_du lg(mu)  ||d||  lg(rg) alpha_du alpha_pr  ls";
+}
+
+/// C's `%.{prec}e`: mantissa, `e`, sign and at least two exponent digits.
+pub fn c_exp(v: f64, prec: usize) -> String {
+    if !v.is_finite() {
+        return format!("{v}");
+    }
+    let s = format!("{v:.prec$e}");
+    match s.split_once('e') {
+        Some((mant, exp)) => {
+            let (sign, digits) = match exp.strip_prefix('-') {
+                Some(d) => ('-', d),
+                None => ('+', exp),
+            };
+            format!("{mant}e{sign}{digits:0>2}")
+        }
+        None => s,
+    }
+}
+
+impl fmt::Display for IterationRecord {
+    /// A row as IPOPT prints it:
+    /// `%4d%c %14.7e %7.2e %7.2e %5.1f %7.2e %5s %7.2e %7.2e%c%3d`.
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let rg = match self.regularization {
+            Some(d) if d > 0.0 => format!("{:5.1}", d.log10()),
+            _ => "    -".to_string(),
+        };
+        write!(
+            f,
+            "{:4}{} {:>14} {:>7} {:>7} {:5.1} {:>7} {:>5} {:>7} {:>7}{}{:3}",
+            self.iter,
+            if self.restoration { 'r' } else { ' ' },
+            c_exp(self.objective, 7),
+            c_exp(self.inf_pr, 2),
+            c_exp(self.inf_du, 2),
+            self.mu.log10(),
+            c_exp(self.d_norm, 2),
+            rg,
+            c_exp(self.alpha_du, 2),
+            c_exp(self.alpha_pr, 2),
+            self.step_kind.tag(),
+            self.ls
+        )
+    }
+}

@@ -1,0 +1,364 @@
+//! The feasibility restoration phase (Wächter & Biegler 2006, §3.3).
+//!
+//! When the line search fails (or no inertia correction works), the algorithm solves, from
+//! the current point x_R, the ℓ1 restoration problem
+//!
+//! ```text
+//!     minimize    ρ Σᵢ (pᵢ + nᵢ) + ζ/2 ‖D_R (x − x_R)‖²
+//!     subject to  g_L ≤ g(x) − p + n ≤ g_U,   x_L ≤ x ≤ x_U,   p, n ≥ 0
+//! ```
+//!
+//! with ρ = 1000, ζ = √μ and D_R = diag(min(1, 1/|x_R|)), by the same interior-point
+//! method (restoration switched off inside). It stops as soon as the original filter
+//! (augmented by x_R) accepts the point and θ has fallen to κ_resto θ(x_R). If it instead
+//! converges to a minimizer of the infeasibility with θ above the constraint tolerance,
+//! the problem is locally infeasible.
+
+use super::iterate::{Iterate, inf_norm};
+use super::kkt::KktSolver;
+use super::log::IterationRecord;
+use super::problem::{Layout, RowKind};
+use super::residuals::barrier_objective;
+use super::solver::{IpmSolver, Outcome, State, WarmStart, constants::*};
+use crate::solver::{EvalError, Nlp, SparsityPattern};
+
+/// ρ: weight of the ℓ1 infeasibility.
+const RHO: f64 = 1000.0;
+/// κ_resto: required reduction of θ before the restoration phase returns.
+const KAPPA_RESTO: f64 = 0.9;
+/// Bound multipliers above this after restoration are reset (IPOPT's
+/// `bound_mult_reset_threshold`).
+const BOUND_MULT_RESET: f64 = 1000.0;
+
+/// Vectors of the restoration phase, allocated with the solver.
+#[derive(Debug, Clone)]
+pub(crate) struct RestorationBuffers {
+    x_ref: Vec<f64>,
+    dr2: Vec<f64>,
+    x0: Vec<f64>,
+    y0: Vec<f64>,
+    zl0: Vec<f64>,
+    zu0: Vec<f64>,
+    g_orig: Vec<f64>,
+}
+
+impl RestorationBuffers {
+    pub fn new(layout: &Layout) -> Self {
+        let (n, m) = (layout.n, layout.m);
+        Self {
+            x_ref: vec![0.0; n],
+            dr2: vec![0.0; n],
+            x0: vec![0.0; n + 2 * m],
+            y0: vec![0.0; m],
+            zl0: vec![0.0; n + 2 * m],
+            zu0: vec![0.0; n + 2 * m],
+            g_orig: vec![0.0; m],
+        }
+    }
+}
+
+/// The restoration problem of an original problem at a reference point.
+struct RestorationNlp<'a> {
+    orig: &'a dyn Nlp,
+    layout: &'a Layout,
+    x_ref: &'a [f64],
+    dr2: &'a [f64],
+    zeta: f64,
+}
+
+impl Nlp for RestorationNlp<'_> {
+    fn num_variables(&self) -> usize {
+        self.layout.n + 2 * self.layout.m
+    }
+    fn num_constraints(&self) -> usize {
+        self.layout.m
+    }
+    fn variable_bounds(&self, lower: &mut [f64], upper: &mut [f64]) {
+        let n = self.layout.n;
+        lower[..n].copy_from_slice(&self.layout.x_l);
+        upper[..n].copy_from_slice(&self.layout.x_u);
+        lower[n..].fill(0.0);
+        upper[n..].fill(f64::INFINITY);
+    }
+    fn constraint_bounds(&self, lower: &mut [f64], upper: &mut [f64]) {
+        lower.copy_from_slice(&self.layout.g_l);
+        upper.copy_from_slice(&self.layout.g_u);
+    }
+    fn initial_point(&self, x: &mut [f64]) {
+        let n = self.layout.n;
+        x[..n].copy_from_slice(self.x_ref);
+        x[n..].fill(1.0);
+    }
+    fn objective(&self, x: &[f64]) -> Result<f64, EvalError> {
+        let n = self.layout.n;
+        let pn: f64 = x[n..].iter().sum();
+        let prox: f64 = (0..n)
+            .map(|j| self.dr2[j] * (x[j] - self.x_ref[j]).powi(2))
+            .sum();
+        Ok(RHO * pn + 0.5 * self.zeta * prox)
+    }
+    fn gradient(&self, x: &[f64], grad: &mut [f64]) -> Result<(), EvalError> {
+        let n = self.layout.n;
+        for j in 0..n {
+            grad[j] = self.zeta * self.dr2[j] * (x[j] - self.x_ref[j]);
+        }
+        grad[n..].fill(RHO);
+        Ok(())
+    }
+    fn constraints(&self, x: &[f64], g: &mut [f64]) -> Result<(), EvalError> {
+        let (n, m) = (self.layout.n, self.layout.m);
+        self.orig.constraints(&x[..n], g)?;
+        for i in 0..m {
+            g[i] += -x[n + i] + x[n + m + i];
+        }
+        Ok(())
+    }
+    fn jacobian_structure(&self) -> SparsityPattern {
+        let (n, m) = (self.layout.n, self.layout.m);
+        let mut p = SparsityPattern::with_capacity(self.layout.jac.len() + 2 * m);
+        p.rows.extend_from_slice(&self.layout.jac.rows);
+        p.cols.extend_from_slice(&self.layout.jac.cols);
+        for i in 0..m {
+            p.push(i, n + i);
+            p.push(i, n + m + i);
+        }
+        p
+    }
+    fn jacobian_values(&self, x: &[f64], values: &mut [f64]) -> Result<(), EvalError> {
+        let (n, nj) = (self.layout.n, self.layout.jac.len());
+        self.orig.jacobian_values(&x[..n], &mut values[..nj])?;
+        for pair in values[nj..].chunks_exact_mut(2) {
+            pair[0] = -1.0;
+            pair[1] = 1.0;
+        }
+        Ok(())
+    }
+    fn hessian_structure(&self) -> SparsityPattern {
+        let n = self.layout.n;
+        let mut p = SparsityPattern::with_capacity(self.layout.hess.len() + n);
+        p.rows.extend_from_slice(&self.layout.hess.rows);
+        p.cols.extend_from_slice(&self.layout.hess.cols);
+        for j in 0..n {
+            p.push(j, j);
+        }
+        p
+    }
+    fn hessian_values(
+        &self,
+        x: &[f64],
+        objective_factor: f64,
+        y: &[f64],
+        values: &mut [f64],
+    ) -> Result<(), EvalError> {
+        let (n, nh) = (self.layout.n, self.layout.hess.len());
+        self.orig.hessian_values(&x[..n], 0.0, y, &mut values[..nh])?;
+        for j in 0..n {
+            values[nh + j] = objective_factor * self.zeta * self.dr2[j];
+        }
+        Ok(())
+    }
+}
+
+impl<K: KktSolver> IpmSolver<K> {
+    /// Runs the restoration phase from the current iterate. On success the current
+    /// iterate is the restored point with f, ∇f, g and J evaluated; otherwise the outcome
+    /// to report. The iterations taken are added to `st.iter`.
+    pub(crate) fn restore(
+        &mut self,
+        nlp: &dyn Nlp,
+        st: &mut State,
+        callback: &mut dyn FnMut(&IterationRecord),
+        iter_offset: usize,
+    ) -> Result<(), Outcome> {
+        if !self.options.restoration {
+            return Err(Outcome::RestorationNeeded);
+        }
+        if st.iter >= self.options.max_iter {
+            return Err(Outcome::MaxIterations);
+        }
+        let mu = st.mu;
+        let (n, m) = (self.layout.n, self.layout.m);
+        let theta_r: f64 = self.ws.c.iter().map(|v| v.abs()).sum();
+        let c_max = inf_norm(&self.ws.c);
+        let phi_r = barrier_objective(&self.layout, self.ws.f, &self.ws.it.x, &self.ws.it.s, mu);
+        self.ws
+            .filter
+            .add((1.0 - GAMMA_THETA) * theta_r, phi_r - GAMMA_PHI * theta_r);
+        // Starting point of the restoration problem.
+        {
+            let b = &mut self.resto_buf;
+            let it = &self.ws.it;
+            b.x_ref.copy_from_slice(&it.x);
+            for j in 0..n {
+                b.dr2[j] = (1.0f64).min(1.0 / it.x[j].abs()).powi(2);
+            }
+            b.x0[..n].copy_from_slice(&it.x);
+            b.zl0.fill(0.0);
+            b.zu0.fill(0.0);
+            for (k, &j) in self.layout.x_lower.iter().enumerate() {
+                b.zl0[j] = it.zl[k].min(RHO);
+            }
+            for (k, &j) in self.layout.x_upper.iter().enumerate() {
+                b.zu0[j] = it.zu[k].min(RHO);
+            }
+            for i in 0..m {
+                let c = self.ws.c[i];
+                let a = (mu - RHO * c) / (2.0 * RHO);
+                let nn = a + (a * a + mu * c / (2.0 * RHO)).sqrt();
+                let pp = c + nn;
+                b.x0[n + i] = pp;
+                b.x0[n + m + i] = nn;
+                b.zl0[n + i] = mu / pp;
+                b.zl0[n + m + i] = mu / nn;
+            }
+            b.y0.fill(0.0);
+        }
+        let mut inner_opts = self.options.clone();
+        inner_opts.restoration = false;
+        inner_opts.mu_init = mu.max(c_max);
+        inner_opts.max_iter = self.options.max_iter - st.iter;
+        inner_opts.warm_start_bound_push = 1e-12;
+        inner_opts.warm_start_mult_bound_push = 1e-12;
+        let RestorationBuffers {
+            x_ref,
+            dr2,
+            x0,
+            y0,
+            zl0,
+            zu0,
+            g_orig,
+        } = &mut self.resto_buf;
+        let resto_nlp = RestorationNlp {
+            orig: nlp,
+            layout: &self.layout,
+            x_ref,
+            dr2,
+            zeta: mu.sqrt(),
+        };
+        if self.resto.is_none() {
+            match IpmSolver::<K>::new(&resto_nlp, inner_opts.clone()) {
+                Ok(s) => self.resto = Some(Box::new(s)),
+                Err(_) => return Err(Outcome::NumericalFailure),
+            }
+        }
+        let Some(inner) = self.resto.as_mut() else {
+            return Err(Outcome::NumericalFailure);
+        };
+        if inner.set_options(inner_opts).is_err() || inner.layout.refresh(&resto_nlp).is_err() {
+            return Err(Outcome::NumericalFailure);
+        }
+        let warm = WarmStart {
+            x: x0,
+            y: Some(y0),
+            z_lower: Some(zl0),
+            z_upper: Some(zu0),
+        };
+        let outer_layout = &self.layout;
+        let filter = &self.ws.filter;
+        let mut forward = |r: &IterationRecord| {
+            let mut r = *r;
+            r.restoration = true;
+            callback(&r);
+        };
+        let mut hook = |il: &Layout, iit: &Iterate, ig: &[f64]| -> bool {
+            let (theta, _) = original_theta(outer_layout, il, iit, ig, g_orig);
+            if theta > KAPPA_RESTO * theta_r {
+                return false;
+            }
+            let Ok(f) = nlp.objective(&iit.x[..n]) else {
+                return false;
+            };
+            let phi = barrier_objective(outer_layout, f, &iit.x[..n], &iit.s, mu);
+            phi.is_finite() && filter.acceptable(theta, phi)
+        };
+        let (outcome, used) = inner.run(
+            &resto_nlp,
+            Some(warm),
+            &mut forward,
+            Some(&mut hook),
+            iter_offset + st.iter,
+        );
+        st.iter += used;
+        match outcome {
+            Outcome::Stopped => {}
+            Outcome::Converged => {
+                let (_, theta_inf) =
+                    original_theta(outer_layout, &inner.layout, &inner.ws.it, &inner.ws.g, g_orig);
+                if theta_inf > self.options.constr_viol_tol {
+                    return Err(Outcome::Infeasible);
+                }
+            }
+            Outcome::MaxIterations => return Err(Outcome::MaxIterations),
+            Outcome::NumericalFailure => return Err(Outcome::NumericalFailure),
+            Outcome::Infeasible | Outcome::RestorationNeeded => return Err(Outcome::Infeasible),
+        }
+        // Back to the original problem.
+        let inner_it = &inner.ws.it;
+        let it = &mut self.ws.it;
+        it.x.copy_from_slice(&inner_it.x[..n]);
+        it.s.copy_from_slice(&inner_it.s);
+        it.y.copy_from_slice(&inner_it.y);
+        let nl = it.zl.len();
+        let nu = it.zu.len();
+        it.zl.copy_from_slice(&inner_it.zl[..nl]);
+        it.zu.copy_from_slice(&inner_it.zu[..nu]);
+        it.vl.copy_from_slice(&inner_it.vl);
+        it.vu.copy_from_slice(&inner_it.vu);
+        let (z1, _) = it.bound_mult_l1();
+        let zmax = inf_norm(&it.zl)
+            .max(inf_norm(&it.zu))
+            .max(inf_norm(&it.vl))
+            .max(inf_norm(&it.vu));
+        if zmax > BOUND_MULT_RESET && z1 > 0.0 {
+            let v = self.options.bound_mult_init_val;
+            it.zl.fill(v);
+            it.zu.fill(v);
+            it.vl.fill(v);
+            it.vu.fill(v);
+        }
+        for i in 0..m {
+            if self.layout.rows[i] == RowKind::Free {
+                it.y[i] = 0.0;
+            }
+        }
+        let ws = &mut self.ws;
+        let ok = (|| -> Result<(), EvalError> {
+            ws.f = nlp.objective(&ws.it.x)?;
+            nlp.gradient(&ws.it.x, &mut ws.grad)?;
+            nlp.constraints(&ws.it.x, &mut ws.g)?;
+            nlp.jacobian_values(&ws.it.x, &mut ws.jac)?;
+            Ok(())
+        })();
+        if ok.is_err() {
+            return Err(Outcome::NumericalFailure);
+        }
+        Ok(())
+    }
+}
+
+/// θ (ℓ1) and ‖c‖∞ of the original problem at the x part of a restoration iterate, using
+/// the restoration problem's constraint values `ig = g(x) − p + n` and its slacks.
+fn original_theta(
+    outer: &Layout,
+    inner: &Layout,
+    iit: &Iterate,
+    ig: &[f64],
+    g_orig: &mut [f64],
+) -> (f64, f64) {
+    let (n, m) = (outer.n, outer.m);
+    let _ = inner;
+    let mut l1 = 0.0;
+    let mut linf = 0.0f64;
+    for i in 0..m {
+        g_orig[i] = ig[i] + iit.x[n + i] - iit.x[n + m + i];
+        let r = match outer.rows[i] {
+            RowKind::Equality => g_orig[i] - outer.g_l[i],
+            RowKind::Inequality(k) => g_orig[i] - iit.s[k],
+            RowKind::Free => 0.0,
+        };
+        l1 += r.abs();
+        linf = linf.max(r.abs());
+    }
+    (l1, linf)
+}
+
