@@ -95,15 +95,15 @@ pub fn c_exp(v: f64, prec: usize) -> String {
 
 impl fmt::Display for IterationRecord {
     /// A row as IPOPT prints it:
-    /// `%4d%c %14.7e %7.2e %7.2e %5.1f %7.2e %5s %7.2e %7.2e%c%3d`.
+    /// `%4d%c%14.7e %7.2e %7.2e %5.1f %7.2e %5s %7.2e %7.2e%c%3d`.
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let rg = match self.regularization {
             Some(d) if d > 0.0 => format!("{:5.1}", d.log10()),
-            _ => "    -".to_string(),
+            _ => "   - ".to_string(),
         };
         write!(
             f,
-            "{:4}{} {:>14} {:>7} {:>7} {:5.1} {:>7} {:>5} {:>7} {:>7}{}{:3}",
+            "{:4}{}{:>14} {:>7} {:>7} {:5.1} {:>7} {:>5} {:>7} {:>7}{}{:3}",
             self.iter,
             if self.restoration { 'r' } else { ' ' },
             c_exp(self.objective, 7),

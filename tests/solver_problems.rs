@@ -1,0 +1,555 @@
+//! The native interior-point solver on small problems with known solutions.
+
+use hopper::solver::ipm::{IpmError, IpmOptions, IpmSolver, IterationRecord, WarmStart};
+use hopper::solver::{EvalError, Nlp, SolveResult, SolveStatus, SparsityPattern};
+use nalgebra::{DMatrix, DVector};
+
+/// A problem given by closures over dense derivative rules (test helper).
+struct Problem {
+    n: usize,
+    m: usize,
+    x_l: Vec<f64>,
+    x_u: Vec<f64>,
+    g_l: Vec<f64>,
+    g_u: Vec<f64>,
+    x0: Vec<f64>,
+    f: Box<dyn Fn(&[f64]) -> f64>,
+    grad: Box<dyn Fn(&[f64], &mut [f64])>,
+    g: Box<dyn Fn(&[f64], &mut [f64])>,
+    jac: SparsityPattern,
+    jac_v: Box<dyn Fn(&[f64], &mut [f64])>,
+    hess: SparsityPattern,
+    hess_v: Box<dyn Fn(&[f64], f64, &[f64], &mut [f64])>,
+}
+
+impl Nlp for Problem {
+    fn num_variables(&self) -> usize {
+        self.n
+    }
+    fn num_constraints(&self) -> usize {
+        self.m
+    }
+    fn variable_bounds(&self, l: &mut [f64], u: &mut [f64]) {
+        l.copy_from_slice(&self.x_l);
+        u.copy_from_slice(&self.x_u);
+    }
+    fn constraint_bounds(&self, l: &mut [f64], u: &mut [f64]) {
+        l.copy_from_slice(&self.g_l);
+        u.copy_from_slice(&self.g_u);
+    }
+    fn initial_point(&self, x: &mut [f64]) {
+        x.copy_from_slice(&self.x0);
+    }
+    fn objective(&self, x: &[f64]) -> Result<f64, EvalError> {
+        Ok((self.f)(x))
+    }
+    fn gradient(&self, x: &[f64], g: &mut [f64]) -> Result<(), EvalError> {
+        (self.grad)(x, g);
+        Ok(())
+    }
+    fn constraints(&self, x: &[f64], g: &mut [f64]) -> Result<(), EvalError> {
+        (self.g)(x, g);
+        Ok(())
+    }
+    fn jacobian_structure(&self) -> SparsityPattern {
+        self.jac.clone()
+    }
+    fn jacobian_values(&self, x: &[f64], v: &mut [f64]) -> Result<(), EvalError> {
+        (self.jac_v)(x, v);
+        Ok(())
+    }
+    fn hessian_structure(&self) -> SparsityPattern {
+        self.hess.clone()
+    }
+    fn hessian_values(&self, x: &[f64], s: f64, y: &[f64], v: &mut [f64]) -> Result<(), EvalError> {
+        (self.hess_v)(x, s, y, v);
+        Ok(())
+    }
+}
+
+fn pattern(entries: &[(usize, usize)]) -> SparsityPattern {
+    let mut p = SparsityPattern::default();
+    for &(r, c) in entries {
+        p.push(r, c);
+    }
+    p
+}
+
+fn dense_pattern(rows: usize, cols: usize) -> SparsityPattern {
+    let mut p = SparsityPattern::default();
+    for r in 0..rows {
+        for c in 0..cols {
+            p.push(r, c);
+        }
+    }
+    p
+}
+
+fn lower_pattern(n: usize) -> SparsityPattern {
+    let mut p = SparsityPattern::default();
+    for r in 0..n {
+        for c in 0..=r {
+            p.push(r, c);
+        }
+    }
+    p
+}
+
+fn solve_logged(nlp: &dyn Nlp, options: IpmOptions) -> (SolveResult, Vec<IterationRecord>) {
+    let mut solver: IpmSolver = IpmSolver::new(nlp, options).expect("valid problem");
+    let mut log = Vec::new();
+    let result = solver
+        .solve(nlp, None, Some(&mut |r: &IterationRecord| log.push(*r)))
+        .expect("matching problem");
+    (result, log)
+}
+
+/// Deterministic pseudo-random numbers in [-1, 1).
+struct Lcg(u64);
+impl Lcg {
+    fn next(&mut self) -> f64 {
+        self.0 = self.0.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        ((self.0 >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
+    }
+}
+
+/// min ½ xᵀQx + cᵀx s.t. A x = b, Q positive definite, no bounds.
+fn equality_qp(seed: u64, x0: Vec<f64>) -> (Problem, DMatrix<f64>, DVector<f64>, DMatrix<f64>, DVector<f64>) {
+    let (n, m) = (6, 3);
+    let mut rng = Lcg(seed);
+    let b_mat = DMatrix::from_fn(n, n, |_, _| rng.next());
+    let q = &b_mat * b_mat.transpose() + DMatrix::identity(n, n);
+    let c = DVector::from_fn(n, |_, _| rng.next());
+    let a = DMatrix::from_fn(m, n, |_, _| rng.next());
+    let b = DVector::from_fn(m, |_, _| rng.next());
+    let (q1, q2, q3, c1, a1, a2, b1) = (q.clone(), q.clone(), q.clone(), c.clone(), a.clone(), a.clone(), b.clone());
+    let p = Problem {
+        n,
+        m,
+        x_l: vec![f64::NEG_INFINITY; n],
+        x_u: vec![f64::INFINITY; n],
+        g_l: b.iter().copied().collect(),
+        g_u: b.iter().copied().collect(),
+        x0,
+        f: Box::new(move |x| {
+            let x = DVector::from_column_slice(x);
+            0.5 * (x.transpose() * &q1 * &x)[(0, 0)] + c1.dot(&x)
+        }),
+        grad: Box::new(move |x, g| {
+            let xv = DVector::from_column_slice(x);
+            let r = &q2 * xv + &c;
+            g.copy_from_slice(r.as_slice());
+        }),
+        g: Box::new(move |x, g| {
+            let r = &a1 * DVector::from_column_slice(x);
+            g.copy_from_slice(r.as_slice());
+        }),
+        jac: dense_pattern(m, n),
+        jac_v: Box::new(move |_, v| {
+            let mut k = 0;
+            for i in 0..m {
+                for j in 0..n {
+                    v[k] = a2[(i, j)];
+                    k += 1;
+                }
+            }
+        }),
+        hess: lower_pattern(n),
+        hess_v: Box::new(move |_, s, _, v| {
+            let mut k = 0;
+            for r in 0..n {
+                for c in 0..=r {
+                    v[k] = s * q3[(r, c)];
+                    k += 1;
+                }
+            }
+        }),
+    };
+    let _ = b1;
+    let qd = q;
+    let cd = DVector::from_fn(n, |i, _| {
+        let mut rng2 = Lcg(seed);
+        let _ = &mut rng2;
+        i as f64
+    });
+    let _ = cd;
+    (p, qd, DVector::zeros(0), a, b)
+}
+
+#[test]
+fn equality_qp_converges_in_one_newton_step_from_any_start() {
+    for (seed, start) in [(1u64, 0.0), (7, 5.0), (42, -30.0), (99, 1e3)] {
+        let mut rng = Lcg(seed + 1000);
+        let x0: Vec<f64> = (0..6).map(|_| start * (1.0 + rng.next())).collect();
+        let (p, q, _, a, b) = equality_qp(seed, x0);
+        // Dense KKT solution: [Q Aᵀ; A 0] [x; y] = [−c; b].
+        let mut c = vec![0.0; 6];
+        (p.grad)(&[0.0; 6], &mut c);
+        let (n, m) = (6, 3);
+        let mut k = DMatrix::zeros(n + m, n + m);
+        k.view_mut((0, 0), (n, n)).copy_from(&q);
+        k.view_mut((0, n), (n, m)).copy_from(&a.transpose());
+        k.view_mut((n, 0), (m, n)).copy_from(&a);
+        let mut rhs = DVector::zeros(n + m);
+        for j in 0..n {
+            rhs[j] = -c[j];
+        }
+        for i in 0..m {
+            rhs[n + i] = b[i];
+        }
+        let sol = k.lu().solve(&rhs).expect("nonsingular KKT");
+        let (result, _) = solve_logged(&p, IpmOptions::default());
+        assert_eq!(result.status, SolveStatus::Converged, "seed {seed}");
+        assert_eq!(result.iterations, 1, "seed {seed}: one Newton step");
+        for j in 0..n {
+            assert!((result.x[j] - sol[j]).abs() <= 1e-9 * (1.0 + sol[j].abs()), "x[{j}]");
+        }
+        for i in 0..m {
+            assert!((result.y[i] - sol[n + i]).abs() <= 1e-8 * (1.0 + sol[n + i].abs()), "y[{i}]");
+        }
+        assert!(result.max_constraint_violation <= 1e-8);
+        assert!(result.dual_infeasibility <= 1e-6);
+    }
+}
+
+fn hs071() -> Problem {
+    Problem {
+        n: 4,
+        m: 2,
+        x_l: vec![1.0; 4],
+        x_u: vec![5.0; 4],
+        g_l: vec![25.0, 40.0],
+        g_u: vec![f64::INFINITY, 40.0],
+        x0: vec![1.0, 5.0, 5.0, 1.0],
+        f: Box::new(|x| x[0] * x[3] * (x[0] + x[1] + x[2]) + x[2]),
+        grad: Box::new(|x, g| {
+            g[0] = x[3] * (2.0 * x[0] + x[1] + x[2]);
+            g[1] = x[0] * x[3];
+            g[2] = x[0] * x[3] + 1.0;
+            g[3] = x[0] * (x[0] + x[1] + x[2]);
+        }),
+        g: Box::new(|x, g| {
+            g[0] = x[0] * x[1] * x[2] * x[3];
+            g[1] = x.iter().map(|v| v * v).sum();
+        }),
+        jac: dense_pattern(2, 4),
+        jac_v: Box::new(|x, v| {
+            v[0] = x[1] * x[2] * x[3];
+            v[1] = x[0] * x[2] * x[3];
+            v[2] = x[0] * x[1] * x[3];
+            v[3] = x[0] * x[1] * x[2];
+            for j in 0..4 {
+                v[4 + j] = 2.0 * x[j];
+            }
+        }),
+        hess: lower_pattern(4),
+        hess_v: Box::new(|x, s, y, v| {
+            // Order: (0,0) (1,0) (1,1) (2,0) (2,1) (2,2) (3,0) (3,1) (3,2) (3,3)
+            v[0] = s * 2.0 * x[3] + 2.0 * y[1];
+            v[1] = s * x[3] + y[0] * x[2] * x[3];
+            v[2] = 2.0 * y[1];
+            v[3] = s * x[3] + y[0] * x[1] * x[3];
+            v[4] = y[0] * x[0] * x[3];
+            v[5] = 2.0 * y[1];
+            v[6] = s * (2.0 * x[0] + x[1] + x[2]) + y[0] * x[1] * x[2];
+            v[7] = s * x[0] + y[0] * x[0] * x[2];
+            v[8] = s * x[0] + y[0] * x[0] * x[1];
+            v[9] = 2.0 * y[1];
+        }),
+    }
+}
+
+#[test]
+fn hs071_reaches_the_known_optimum() {
+    let p = hs071();
+    let (r, log) = solve_logged(&p, IpmOptions::default());
+    assert_eq!(r.status, SolveStatus::Converged);
+    assert!((r.objective - 17.014_017_3).abs() < 1e-6, "f = {}", r.objective);
+    let x_star = [1.0, 4.743, 3.82115, 1.37941];
+    for j in 0..4 {
+        assert!((r.x[j] - x_star[j]).abs() < 1e-3, "x = {:?}", r.x);
+    }
+    assert!(r.max_constraint_violation <= 1e-8);
+    assert!(r.dual_infeasibility <= 1e-6);
+    // The product constraint is active at its lower bound: y < 0 in this sign convention;
+    // x1 at its lower bound: z_L > 0.
+    assert!(r.y[0] < 0.0 && r.z_lower[0] > 0.0);
+    assert!(r.iterations < 30, "{} iterations", r.iterations);
+    assert_eq!(log.len(), r.iterations + 1);
+    // Dual residual of the result, recomputed here.
+    let mut g = [0.0; 4];
+    (p.grad)(&r.x, &mut g);
+    let mut jv = [0.0; 8];
+    (p.jac_v)(&r.x, &mut jv);
+    for j in 0..4 {
+        let res = g[j] + jv[j] * r.y[0] + jv[4 + j] * r.y[1] - r.z_lower[j] + r.z_upper[j];
+        assert!(res.abs() <= 1e-6, "dual residual {res}");
+    }
+}
+
+#[test]
+fn rosenbrock_from_the_classic_start() {
+    let p = Problem {
+        n: 2,
+        m: 0,
+        x_l: vec![f64::NEG_INFINITY; 2],
+        x_u: vec![f64::INFINITY; 2],
+        g_l: vec![],
+        g_u: vec![],
+        x0: vec![-1.2, 1.0],
+        f: Box::new(|x| 100.0 * (x[1] - x[0] * x[0]).powi(2) + (1.0 - x[0]).powi(2)),
+        grad: Box::new(|x, g| {
+            g[0] = -400.0 * x[0] * (x[1] - x[0] * x[0]) - 2.0 * (1.0 - x[0]);
+            g[1] = 200.0 * (x[1] - x[0] * x[0]);
+        }),
+        g: Box::new(|_, _| {}),
+        jac: SparsityPattern::default(),
+        jac_v: Box::new(|_, _| {}),
+        hess: lower_pattern(2),
+        hess_v: Box::new(|x, s, _, v| {
+            v[0] = s * (1200.0 * x[0] * x[0] - 400.0 * x[1] + 2.0);
+            v[1] = s * (-400.0 * x[0]);
+            v[2] = s * 200.0;
+        }),
+    };
+    let (r, log) = solve_logged(&p, IpmOptions::default());
+    assert_eq!(r.status, SolveStatus::Converged);
+    assert!((r.x[0] - 1.0).abs() < 1e-6 && (r.x[1] - 1.0).abs() < 1e-6, "{:?}", r.x);
+    assert!(r.dual_infeasibility <= 1e-6);
+    // The start has an indefinite Hessian direction somewhere on the way: the solver
+    // must have taken more than one step.
+    assert!(log.len() > 3);
+}
+
+#[test]
+fn duplicated_equality_constraint_converges() {
+    // min (x0 − 1)² + (x1 − 2)² + x2²  s.t.  x0 + x1 + x2 = 1 (twice), 2x0 + 2x1 + 2x2 = 2.
+    let p = Problem {
+        n: 3,
+        m: 3,
+        x_l: vec![f64::NEG_INFINITY; 3],
+        x_u: vec![f64::INFINITY; 3],
+        g_l: vec![1.0, 1.0, 2.0],
+        g_u: vec![1.0, 1.0, 2.0],
+        x0: vec![3.0, -1.0, 0.5],
+        f: Box::new(|x| (x[0] - 1.0).powi(2) + (x[1] - 2.0).powi(2) + x[2] * x[2]),
+        grad: Box::new(|x, g| {
+            g[0] = 2.0 * (x[0] - 1.0);
+            g[1] = 2.0 * (x[1] - 2.0);
+            g[2] = 2.0 * x[2];
+        }),
+        g: Box::new(|x, g| {
+            let s = x[0] + x[1] + x[2];
+            g[0] = s;
+            g[1] = s;
+            g[2] = 2.0 * s;
+        }),
+        jac: dense_pattern(3, 3),
+        jac_v: Box::new(|_, v| {
+            v[..6].fill(1.0);
+            v[6..].fill(2.0);
+        }),
+        hess: pattern(&[(0, 0), (1, 1), (2, 2)]),
+        hess_v: Box::new(|_, s, _, v| v.fill(2.0 * s)),
+    };
+    let (r, _) = solve_logged(&p, IpmOptions::default());
+    assert_eq!(r.status, SolveStatus::Converged);
+    // Projection of (1, 2, 0) onto the plane Σx = 1: subtract (3 − 1)/3 from each.
+    let expect = [1.0 - 2.0 / 3.0, 2.0 - 2.0 / 3.0, -2.0 / 3.0];
+    for j in 0..3 {
+        assert!((r.x[j] - expect[j]).abs() < 1e-7, "{:?}", r.x);
+    }
+    // Multipliers are not unique but must stay bounded and satisfy stationarity.
+    assert!(r.y.iter().all(|y| y.abs() < 1e3), "{:?}", r.y);
+    assert!(r.dual_infeasibility <= 1e-6);
+}
+
+#[test]
+fn infeasible_equality_stops_as_infeasible() {
+    // x² + 1 = 0.
+    let p = Problem {
+        n: 1,
+        m: 1,
+        x_l: vec![f64::NEG_INFINITY],
+        x_u: vec![f64::INFINITY],
+        g_l: vec![0.0],
+        g_u: vec![0.0],
+        x0: vec![2.0],
+        f: Box::new(|x| x[0] * x[0]),
+        grad: Box::new(|x, g| g[0] = 2.0 * x[0]),
+        g: Box::new(|x, g| g[0] = x[0] * x[0] + 1.0),
+        jac: pattern(&[(0, 0)]),
+        jac_v: Box::new(|x, v| v[0] = 2.0 * x[0]),
+        hess: pattern(&[(0, 0)]),
+        hess_v: Box::new(|_, s, y, v| v[0] = 2.0 * s + 2.0 * y[0]),
+    };
+    let (r, _) = solve_logged(&p, IpmOptions::default());
+    assert_eq!(r.status, SolveStatus::Infeasible);
+    assert!(r.iterations < 200, "{} iterations", r.iterations);
+    assert!(r.max_constraint_violation >= 0.99);
+}
+
+#[test]
+fn contradictory_inequalities_stop_as_infeasible() {
+    // x0 + x1 ≥ 1 and x0 + x1 ≤ 0 as two rows, x ≥ 0.
+    let p = Problem {
+        n: 2,
+        m: 2,
+        x_l: vec![0.0; 2],
+        x_u: vec![f64::INFINITY; 2],
+        g_l: vec![1.0, f64::NEG_INFINITY],
+        g_u: vec![f64::INFINITY, 0.0],
+        x0: vec![0.3, 0.3],
+        f: Box::new(|x| x[0] + 2.0 * x[1]),
+        grad: Box::new(|_, g| {
+            g[0] = 1.0;
+            g[1] = 2.0;
+        }),
+        g: Box::new(|x, g| {
+            g[0] = x[0] + x[1];
+            g[1] = x[0] + x[1];
+        }),
+        jac: dense_pattern(2, 2),
+        jac_v: Box::new(|_, v| v.fill(1.0)),
+        hess: SparsityPattern::default(),
+        hess_v: Box::new(|_, _, _, _| {}),
+    };
+    let (r, _) = solve_logged(&p, IpmOptions::default());
+    assert_eq!(r.status, SolveStatus::Infeasible);
+    assert!(r.iterations < 500, "{} iterations", r.iterations);
+}
+
+#[test]
+fn nonconvex_problem_uses_inertia_correction() {
+    // min −(x0² + 2x1² + 3x2²) on the unit sphere: minimum −3 at x2 = ±1.
+    let p = Problem {
+        n: 3,
+        m: 1,
+        x_l: vec![f64::NEG_INFINITY; 3],
+        x_u: vec![f64::INFINITY; 3],
+        g_l: vec![1.0],
+        g_u: vec![1.0],
+        x0: vec![0.6, 0.6, 0.5],
+        f: Box::new(|x| -(x[0] * x[0] + 2.0 * x[1] * x[1] + 3.0 * x[2] * x[2])),
+        grad: Box::new(|x, g| {
+            g[0] = -2.0 * x[0];
+            g[1] = -4.0 * x[1];
+            g[2] = -6.0 * x[2];
+        }),
+        g: Box::new(|x, g| g[0] = x.iter().map(|v| v * v).sum()),
+        jac: dense_pattern(1, 3),
+        jac_v: Box::new(|x, v| {
+            for j in 0..3 {
+                v[j] = 2.0 * x[j];
+            }
+        }),
+        hess: pattern(&[(0, 0), (1, 1), (2, 2)]),
+        hess_v: Box::new(|_, s, y, v| {
+            v[0] = -2.0 * s + 2.0 * y[0];
+            v[1] = -4.0 * s + 2.0 * y[0];
+            v[2] = -6.0 * s + 2.0 * y[0];
+        }),
+    };
+    let (r, log) = solve_logged(&p, IpmOptions::default());
+    assert_eq!(r.status, SolveStatus::Converged);
+    assert!((r.objective + 3.0).abs() < 1e-8, "f = {}", r.objective);
+    assert!((r.x[2].abs() - 1.0).abs() < 1e-6);
+    assert!(
+        log.iter().any(|rec| rec.regularization.is_some()),
+        "the Hessian is indefinite on the tangent space at the start: δ_w must be used"
+    );
+}
+
+#[test]
+fn warm_start_from_the_solution_is_quick() {
+    let p = hs071();
+    let mut solver: IpmSolver = IpmSolver::new(&p, IpmOptions::default()).expect("valid");
+    let cold = solver.solve(&p, None, None).expect("ok");
+    assert_eq!(cold.status, SolveStatus::Converged);
+    let mut opts = IpmOptions::default();
+    opts.mu_init = 1e-6;
+    solver.set_options(opts).expect("valid");
+    let warm = WarmStart {
+        x: &cold.x,
+        y: Some(&cold.y),
+        z_lower: Some(&cold.z_lower),
+        z_upper: Some(&cold.z_upper),
+    };
+    let again = solver.solve(&p, Some(warm), None).expect("ok");
+    assert_eq!(again.status, SolveStatus::Converged);
+    assert!(again.iterations < cold.iterations, "{} vs {}", again.iterations, cold.iterations);
+    assert!((again.objective - cold.objective).abs() < 1e-7);
+}
+
+#[test]
+fn structure_and_option_errors_are_typed() {
+    let mut p = hs071();
+    p.jac.rows[3] = 7;
+    assert!(matches!(
+        IpmSolver::<hopper::solver::ipm::kkt::FaerLdlt>::new(&p, IpmOptions::default()),
+        Err(IpmError::Structure { what: "Jacobian", index: 3, .. })
+    ));
+    let mut p = hs071();
+    p.hess.rows[1] = 0;
+    p.hess.cols[1] = 1;
+    assert!(matches!(
+        IpmSolver::<hopper::solver::ipm::kkt::FaerLdlt>::new(&p, IpmOptions::default()),
+        Err(IpmError::Structure { what: "Hessian", index: 1, .. })
+    ));
+    let mut p = hs071();
+    p.x_l[2] = 6.0;
+    assert!(matches!(
+        IpmSolver::<hopper::solver::ipm::kkt::FaerLdlt>::new(&p, IpmOptions::default()),
+        Err(IpmError::Bounds { what: "variable", index: 2, .. })
+    ));
+    let p = hs071();
+    let mut o = IpmOptions::default();
+    o.tol = -1.0;
+    assert!(matches!(
+        IpmSolver::<hopper::solver::ipm::kkt::FaerLdlt>::new(&p, o),
+        Err(IpmError::InvalidOption { name: "tol", .. })
+    ));
+    let mut s: IpmSolver = IpmSolver::new(&p, IpmOptions::default()).expect("valid");
+    let short = [1.0; 3];
+    let warm = WarmStart {
+        x: &short,
+        y: None,
+        z_lower: None,
+        z_upper: None,
+    };
+    assert!(matches!(s.solve(&p, Some(warm), None), Err(IpmError::Dimension { .. })));
+    let rosen_like = Problem { n: 5, ..hs071() };
+    assert!(matches!(s.solve(&rosen_like, None, None), Err(IpmError::Dimension { .. })));
+}
+
+#[test]
+fn log_rows_are_formatted_as_ipopt_prints_them() {
+    let rec = IterationRecord {
+        iter: 1,
+        restoration: false,
+        objective: 1.7410406e+01,
+        inf_pr: 8.38e-01,
+        inf_du: 2.05e+01,
+        mu: 10f64.powf(-0.3),
+        d_norm: 7.97e-01,
+        regularization: None,
+        alpha_du: 3.19e-01,
+        alpha_pr: 1.0,
+        step_kind: hopper::solver::ipm::StepKind::FType,
+        ls: 1,
+    };
+    assert_eq!(
+        rec.to_string(),
+        "   1  1.7410406e+01 8.38e-01 2.05e+01  -0.3 7.97e-01    -  3.19e-01 1.00e+00f  1"
+    );
+    let rec = IterationRecord {
+        iter: 12,
+        restoration: true,
+        regularization: Some(1e-4),
+        ..rec
+    };
+    assert_eq!(
+        rec.to_string(),
+        "  12r 1.7410406e+01 8.38e-01 2.05e+01  -0.3 7.97e-01  -4.0 3.19e-01 1.00e+00f  1"
+    );
+}
