@@ -101,6 +101,13 @@ fn solve_logged(nlp: &dyn Nlp, options: IpmOptions) -> (SolveResult, Vec<Iterati
     let result = solver
         .solve(nlp, None, Some(&mut |r: &IterationRecord| log.push(*r)))
         .expect("matching problem");
+    if std::env::var_os("HOPPER_SHOW_LOG").is_some() {
+        println!("{}", IterationRecord::HEADER);
+        for rec in &log {
+            println!("{rec}");
+        }
+        println!("status {}", result.status);
+    }
     (result, log)
 }
 

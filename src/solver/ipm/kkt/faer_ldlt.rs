@@ -20,7 +20,8 @@ use super::{Inertia, KktError, KktPattern, KktSolver};
 
 /// Static regularization subtracted from the diagonal of the dual block before factoring.
 const STATIC_DUAL_REGULARIZATION: f64 = 1e-10;
-/// A primal pivot with `|d| ≤ ZERO_PIVOT_RELATIVE · (1 + max |K_ii|)` counts as zero.
+/// A primal pivot with `|d| ≤ ZERO_PIVOT_RELATIVE · max_j |K_kj|` (the largest entry of
+/// its own row of the matrix) counts as zero.
 const ZERO_PIVOT_RELATIVE: f64 = 1e-14;
 /// Maximum number of iterative-refinement steps per solve.
 const MAX_REFINEMENT_STEPS: usize = 10;
@@ -42,6 +43,7 @@ pub struct FaerLdlt {
     work: Vec<f64>,
     rhs: Vec<f64>,
     max_abs: f64,
+    row_max: Vec<f64>,
     factored: bool,
 }
 
@@ -86,7 +88,6 @@ impl FaerLdlt {
 
     fn count_inertia(&self) -> Inertia {
         let mut inertia = Inertia::default();
-        let threshold = ZERO_PIVOT_RELATIVE * (1.0 + self.max_abs);
         let dual = self.pattern.dual_rows();
         let perm = self.symbolic.perm();
         for (k, &d) in self.diag.iter().enumerate() {
@@ -94,6 +95,7 @@ impl FaerLdlt {
                 Some(p) => p.arrays().0[k],
                 None => k,
             };
+            let threshold = ZERO_PIVOT_RELATIVE * self.row_max[original];
             if !d.is_finite() || (!dual[original] && d.abs() <= threshold) {
                 inertia.zero += 1;
             } else if d > 0.0 {
@@ -156,6 +158,7 @@ impl KktSolver for FaerLdlt {
             work: vec![0.0; dim],
             rhs: vec![0.0; dim],
             max_abs: 0.0,
+            row_max: vec![0.0; dim],
             factored: false,
         })
     }
@@ -171,6 +174,16 @@ impl KktSolver for FaerLdlt {
         self.values.copy_from_slice(values);
         self.regularized.copy_from_slice(values);
         self.max_abs = values.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+        self.row_max.fill(0.0);
+        let (ptr, rows) = (self.pattern.col_ptr(), self.pattern.row_idx());
+        for j in 0..self.pattern.dim() {
+            for k in ptr[j]..ptr[j + 1] {
+                let a = values[k].abs();
+                let i = rows[k];
+                self.row_max[i] = self.row_max[i].max(a);
+                self.row_max[j] = self.row_max[j].max(a);
+            }
+        }
         for (i, &slot) in self.pattern.diag_slots().iter().enumerate() {
             if self.pattern.dual_rows()[i] {
                 self.regularized[slot] -= STATIC_DUAL_REGULARIZATION;
