@@ -13,6 +13,7 @@ use faer::sparse::linalg::cholesky::{
     CholeskySymbolicParams, LdltRef, SymbolicCholesky, SymbolicCholeskyRaw, SymmetricOrdering,
     factorize_symbolic_cholesky, supernodal::SupernodalLdltRef,
 };
+use faer::sparse::linalg::SupernodalThreshold;
 use faer::sparse::{SparseColMatRef, SymbolicSparseColMat};
 use faer::{Conj, MatMut, Par, Side};
 
@@ -27,6 +28,18 @@ const ZERO_PIVOT_RELATIVE: f64 = 1e-14;
 const MAX_REFINEMENT_STEPS: usize = 10;
 /// Refinement stops once the relative residual is below this.
 const REFINEMENT_TOLERANCE: f64 = 1e-15;
+
+/// Which of faer's two numeric factorizations to use.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum FactorizationKind {
+    /// faer decides from the estimated flop count (the default).
+    #[default]
+    Auto,
+    /// Column-by-column (best for very sparse factors such as banded KKT matrices).
+    Simplicial,
+    /// Blocked over supernodes with dense kernels.
+    Supernodal,
+}
 
 /// Sparse LDLᵀ KKT solver on faer, with static dual regularization and iterative
 /// refinement. All memory is allocated in [`KktSolver::new`].
@@ -54,11 +67,18 @@ impl std::fmt::Debug for FaerLdlt {
             .field("nnz", &self.pattern.nnz())
             .field("factor_len", &self.l_values.len())
             .field("factored", &self.factored)
+            .field("supernodal", &self.is_supernodal())
             .finish_non_exhaustive()
     }
 }
 
 impl FaerLdlt {
+    /// Whether faer chose its supernodal (blocked) factorization for this structure
+    /// rather than the simplicial one.
+    pub fn is_supernodal(&self) -> bool {
+        matches!(self.symbolic.raw(), SymbolicCholeskyRaw::Supernodal(_))
+    }
+
     /// The pivots `D` of the last factorization in factor order (for tests and diagnostics).
     pub fn pivots(&self) -> &[f64] {
         &self.diag
@@ -122,9 +142,21 @@ impl FaerLdlt {
     }
 }
 
-impl KktSolver for FaerLdlt {
-    fn new(pattern: &KktPattern) -> Result<Self, KktError> {
+impl FaerLdlt {
+    /// Analyses `pattern` with the given choice of numeric factorization.
+    ///
+    /// # Errors
+    /// [`KktError::Analysis`] or [`KktError::OutOfMemory`].
+    pub fn with_kind(pattern: &KktPattern, kind: FactorizationKind) -> Result<Self, KktError> {
         let dim = pattern.dim();
+        let params = CholeskySymbolicParams {
+            supernodal_flop_ratio_threshold: match kind {
+                FactorizationKind::Auto => SupernodalThreshold::AUTO,
+                FactorizationKind::Simplicial => SupernodalThreshold::FORCE_SIMPLICIAL,
+                FactorizationKind::Supernodal => SupernodalThreshold::FORCE_SUPERNODAL,
+            },
+            ..Default::default()
+        };
         let structure = SymbolicSparseColMat::new_checked(
             dim,
             dim,
@@ -136,7 +168,7 @@ impl KktSolver for FaerLdlt {
             structure.as_ref(),
             Side::Upper,
             SymmetricOrdering::Amd,
-            CholeskySymbolicParams::default(),
+            params,
         )
         .map_err(|e| KktError::Analysis(format!("{e:?}")))?;
         let req = StackReq::any_of(&[
@@ -161,6 +193,12 @@ impl KktSolver for FaerLdlt {
             row_max: vec![0.0; dim],
             factored: false,
         })
+    }
+}
+
+impl KktSolver for FaerLdlt {
+    fn new(pattern: &KktPattern) -> Result<Self, KktError> {
+        Self::with_kind(pattern, FactorizationKind::Auto)
     }
 
     fn factor(&mut self, values: &[f64]) -> Result<Inertia, KktError> {

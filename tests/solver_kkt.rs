@@ -1,0 +1,170 @@
+//! The KKT linear solver: inertia counted from faer's LDLᵀ against a dense eigenvalue
+//! count, and solutions against the dense matrix.
+
+use hopper::solver::ipm::kkt::{FactorizationKind, FaerLdlt, Inertia, KktPattern, KktSolver};
+use nalgebra::{DMatrix, DVector, SymmetricEigen};
+
+struct Lcg(u64);
+impl Lcg {
+    fn next(&mut self) -> f64 {
+        self.0 = self.0.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        ((self.0 >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
+    }
+    fn below(&mut self, k: usize) -> usize {
+        (((self.next() + 1.0) * 0.5) * k as f64) as usize % k
+    }
+}
+
+/// A random KKT-shaped matrix [H Jᵀ; J −D]: sparse symmetric H (indefinite when
+/// `shift < 0`), sparse J, D ≥ 0 diagonal. Returns coordinate entries (duplicates
+/// included) and the dense matrix.
+fn random_kkt(rng: &mut Lcg, n: usize, m: usize, shift: f64, couplings: usize) -> (Vec<(usize, usize)>, Vec<f64>, DMatrix<f64>) {
+    let dim = n + m;
+    let mut entries = Vec::new();
+    let mut values = Vec::new();
+    let mut dense = DMatrix::zeros(dim, dim);
+    let mut add = |r: usize, c: usize, v: f64, entries: &mut Vec<(usize, usize)>, values: &mut Vec<f64>| {
+        entries.push((r, c));
+        values.push(v);
+        dense[(r, c)] += v;
+        if r != c {
+            dense[(c, r)] += v;
+        }
+    };
+    for j in 0..n {
+        add(j, j, 1.0 + shift * (rng.next() + 1.0), &mut entries, &mut values);
+    }
+    for _ in 0..couplings {
+        let (r, c) = (rng.below(n), rng.below(n));
+        add(r.max(c), r.min(c), rng.next(), &mut entries, &mut values);
+    }
+    for i in 0..m {
+        // Every row of J couples to a few variables; entries given in the upper triangle
+        // to exercise both orientations.
+        for _ in 0..3 + couplings / (4 * n) {
+            let j = rng.below(n);
+            if rng.next() > 0.0 {
+                add(n + i, j, rng.next() * 2.0, &mut entries, &mut values);
+            } else {
+                add(j, n + i, rng.next() * 2.0, &mut entries, &mut values);
+            }
+        }
+        let d = if rng.next() > 0.0 { 0.0 } else { 0.5 * (rng.next() + 1.0) };
+        add(n + i, n + i, -d, &mut entries, &mut values);
+    }
+    (entries, values, dense)
+}
+
+fn dense_inertia(a: &DMatrix<f64>) -> (Inertia, f64) {
+    let eig = SymmetricEigen::new(a.clone());
+    let mut inertia = Inertia::default();
+    let mut min_abs = f64::INFINITY;
+    for &l in eig.eigenvalues.iter() {
+        min_abs = min_abs.min(l.abs());
+        if l > 0.0 {
+            inertia.positive += 1;
+        } else {
+            inertia.negative += 1;
+        }
+    }
+    (inertia, min_abs)
+}
+
+#[test]
+fn counted_inertia_matches_dense_eigenvalues_and_solves_are_accurate() {
+    let mut rng = Lcg(2024);
+    let mut checked = 0;
+    let mut indefinite_h = 0;
+    for case in 0..300 {
+        let n = 3 + rng.below(25);
+        let m = 1 + rng.below(n.min(12));
+        let shift = if case % 2 == 0 { 0.5 } else { -1.5 };
+        let (entries, raw, dense) = random_kkt(&mut rng, n, m, shift, 2 * n);
+        let (inertia, min_abs) = dense_inertia(&dense);
+        if min_abs < 1e-6 {
+            continue; // numerically singular: no reliable reference inertia
+        }
+        let dual = (0..n + m).map(|k| k >= n).collect();
+        let (pattern, slots) = KktPattern::from_entries(n + m, &entries, dual);
+        let mut values = vec![0.0; pattern.nnz()];
+        for (s, v) in slots.iter().zip(&raw) {
+            values[*s] += v;
+        }
+        let mut solver = FaerLdlt::new(&pattern).expect("analysis");
+        let counted = solver.factor(&values).expect("right length");
+        assert_eq!(counted, inertia, "case {case}: n = {n}, m = {m}");
+        if inertia.positive < n {
+            indefinite_h += 1;
+        }
+        let b = DVector::from_fn(n + m, |_, _| rng.next());
+        let mut x = b.as_slice().to_vec();
+        let ratio = solver.solve(&mut x).expect("factored");
+        let residual = &dense * DVector::from_column_slice(&x) - &b;
+        assert!(
+            residual.amax() <= 1e-9 * (1.0 + b.amax()),
+            "case {case}: residual {} (reported ratio {ratio:e})",
+            residual.amax()
+        );
+        checked += 1;
+    }
+    assert!(checked > 200, "only {checked} nonsingular cases");
+    assert!(indefinite_h > 50, "only {indefinite_h} cases with wrong inertia");
+}
+
+#[test]
+fn inertia_of_dense_kkt_matrices_supernodal_factorization() {
+    // Fairly dense matrices through faer's supernodal factorization (forced).
+    let mut rng = Lcg(77);
+    let mut checked = 0;
+    let mut supernodal = 0;
+    for case in 0..20 {
+        let (n, m) = (60 + rng.below(20), 10 + rng.below(20));
+        let shift = if case % 2 == 0 { 0.5 } else { -1.5 };
+        let (entries, raw, dense) = random_kkt(&mut rng, n, m, shift, n * n);
+        let (inertia, min_abs) = dense_inertia(&dense);
+        if min_abs < 1e-6 {
+            continue;
+        }
+        let dual = (0..n + m).map(|k| k >= n).collect();
+        let (pattern, slots) = KktPattern::from_entries(n + m, &entries, dual);
+        let mut values = vec![0.0; pattern.nnz()];
+        for (s, v) in slots.iter().zip(&raw) {
+            values[*s] += v;
+        }
+        let mut solver =
+            FaerLdlt::with_kind(&pattern, FactorizationKind::Supernodal).expect("analysis");
+        supernodal += usize::from(solver.is_supernodal());
+        assert_eq!(solver.factor(&values).expect("right length"), inertia, "case {case}");
+        let b = DVector::from_fn(n + m, |_, _| rng.next());
+        let mut x = b.as_slice().to_vec();
+        solver.solve(&mut x).expect("factored");
+        let residual = &dense * DVector::from_column_slice(&x) - &b;
+        assert!(residual.amax() <= 1e-8 * (1.0 + b.amax()), "case {case}: {}", residual.amax());
+        checked += 1;
+    }
+    assert!(checked >= 15, "only {checked} nonsingular cases");
+    assert!(supernodal >= 15, "only {supernodal} supernodal factorizations");
+}
+
+#[test]
+fn zero_pivot_is_reported_as_zero_inertia() {
+    // [[0, 0], [0, 1]] with no dual rows: an exactly singular primal block.
+    let entries = [(0, 0), (1, 1), (1, 0)];
+    let (pattern, slots) = KktPattern::from_entries(2, &entries, vec![false, false]);
+    let mut values = vec![0.0; pattern.nnz()];
+    values[slots[1]] = 1.0;
+    let mut solver = FaerLdlt::new(&pattern).expect("analysis");
+    let inertia = solver.factor(&values).expect("right length");
+    assert!(inertia.zero >= 1, "{inertia:?}");
+    let mut rhs = vec![1.0, 1.0];
+    assert!(solver.solve(&mut rhs).is_err());
+}
+
+#[test]
+fn wrong_lengths_are_errors_not_panics() {
+    let (pattern, _) = KktPattern::from_entries(2, &[(0, 0), (1, 1)], vec![false, true]);
+    let mut solver = FaerLdlt::new(&pattern).expect("analysis");
+    assert!(solver.factor(&[1.0]).is_err());
+    assert!(solver.factor(&[1.0, -1.0]).is_ok());
+    assert!(solver.solve(&mut [1.0]).is_err());
+}
