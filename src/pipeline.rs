@@ -91,3 +91,96 @@ pub fn replay(file: &SolutionFile) -> Result<Simulation, PipelineError> {
     let controls: Vec<Control> = file.u.iter().map(|u| Control::from(*u)).collect();
     simulate_task(&task, &controls)
 }
+
+/// Which NLP solver runs, with its options.
+#[derive(Debug, Clone)]
+pub enum Backend {
+    /// The native interior-point method (`native-ipm`).
+    Native(crate::solver::ipm::IpmOptions),
+    /// The system IPOPT library (`ipopt`, cargo feature `ipopt`).
+    #[cfg(feature = "ipopt")]
+    Ipopt(crate::solver::ipopt::IpoptOptions),
+}
+
+impl Backend {
+    /// The name written in solution files (`solver.name`).
+    pub fn name(&self) -> &'static str {
+        match self {
+            Backend::Native(_) => "native-ipm",
+            #[cfg(feature = "ipopt")]
+            Backend::Ipopt(_) => "ipopt",
+        }
+    }
+}
+
+/// Why a solve could not be carried out at all (numerical outcomes are statuses instead).
+#[derive(Debug, thiserror::Error)]
+pub enum SolveError {
+    /// The task is invalid.
+    #[error(transparent)]
+    Task(#[from] crate::ocp::OcpError),
+    /// The native solver rejected its options or the problem structure.
+    #[error(transparent)]
+    Native(#[from] crate::solver::ipm::IpmError),
+    /// IPOPT rejected its options or the problem.
+    #[cfg(feature = "ipopt")]
+    #[error(transparent)]
+    Ipopt(#[from] crate::solver::ipopt::IpoptError),
+}
+
+/// A solved task.
+#[derive(Debug, Clone)]
+pub struct SolveOutcome {
+    /// The solver's result on the NLP.
+    pub result: crate::solver::SolveResult,
+    /// The §7 file (status and residuals of the final iterate, whatever the status).
+    pub file: SolutionFile,
+    /// The residuals of the trajectory in the form of PROBLEM.md §2/§4.
+    pub residuals: residuals::Residuals,
+    /// Wall time from the built task to the final iterate (NLP construction, structure
+    /// analysis and every iteration; no printing, no files), s.
+    pub solve_seconds: f64,
+}
+
+/// Transcribes `task` and solves it with `backend`; `log` receives the native solver's
+/// iteration records (IPOPT prints its own log when its `print_level` asks for it).
+pub fn solve_task(
+    task: &Task,
+    backend: &Backend,
+    log: Option<&mut dyn FnMut(&crate::solver::ipm::IterationRecord)>,
+) -> Result<SolveOutcome, SolveError> {
+    let start = std::time::Instant::now();
+    let nlp = crate::ocp::HopperNlp::new(task.clone())?;
+    let result = match backend {
+        Backend::Native(options) => {
+            let mut solver: crate::solver::ipm::IpmSolver =
+                crate::solver::ipm::IpmSolver::new(&nlp, options.clone())?;
+            solver.solve(&nlp, None, log)?
+        }
+        #[cfg(feature = "ipopt")]
+        Backend::Ipopt(options) => {
+            let _ = log;
+            crate::solver::ipopt::solve_ipopt(&nlp, options)?
+        }
+    };
+    let solve_seconds = start.elapsed().as_secs_f64();
+    let (x, u, lambda) = nlp.unpack(&result.x);
+    let res = residuals::evaluate(task, &x, &u, &lambda);
+    let traj = Trajectory { x, u, lambda };
+    let record = SolverRecord {
+        name: backend.name().into(),
+        status: result.status.as_str().into(),
+        iterations: Some(result.iterations),
+        solve_seconds: Some(solve_seconds),
+        cost: Some(trajectory_cost(task, &traj.x, &traj.u)),
+        max_constraint_violation: Some(res.max()),
+        dual_infeasibility: Some(result.dual_infeasibility),
+    };
+    let file = solution_file(task, &traj, record);
+    Ok(SolveOutcome {
+        result,
+        file,
+        residuals: res,
+        solve_seconds,
+    })
+}

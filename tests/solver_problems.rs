@@ -115,13 +115,25 @@ fn solve_logged(nlp: &dyn Nlp, options: IpmOptions) -> (SolveResult, Vec<Iterati
 struct Lcg(u64);
 impl Lcg {
     fn next(&mut self) -> f64 {
-        self.0 = self.0.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        self.0 = self
+            .0
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
         ((self.0 >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
     }
 }
 
 /// min ½ xᵀQx + cᵀx s.t. A x = b, Q positive definite, no bounds.
-fn equality_qp(seed: u64, x0: Vec<f64>) -> (Problem, DMatrix<f64>, DVector<f64>, DMatrix<f64>, DVector<f64>) {
+fn equality_qp(
+    seed: u64,
+    x0: Vec<f64>,
+) -> (
+    Problem,
+    DMatrix<f64>,
+    DVector<f64>,
+    DMatrix<f64>,
+    DVector<f64>,
+) {
     let (n, m) = (6, 3);
     let mut rng = Lcg(seed);
     let b_mat = DMatrix::from_fn(n, n, |_, _| rng.next());
@@ -129,7 +141,15 @@ fn equality_qp(seed: u64, x0: Vec<f64>) -> (Problem, DMatrix<f64>, DVector<f64>,
     let c = DVector::from_fn(n, |_, _| rng.next());
     let a = DMatrix::from_fn(m, n, |_, _| rng.next());
     let b = DVector::from_fn(m, |_, _| rng.next());
-    let (q1, q2, q3, c1, a1, a2, b1) = (q.clone(), q.clone(), q.clone(), c.clone(), a.clone(), a.clone(), b.clone());
+    let (q1, q2, q3, c1, a1, a2, b1) = (
+        q.clone(),
+        q.clone(),
+        q.clone(),
+        c.clone(),
+        a.clone(),
+        a.clone(),
+        b.clone(),
+    );
     let p = Problem {
         n,
         m,
@@ -209,10 +229,16 @@ fn equality_qp_converges_in_one_newton_step_from_any_start() {
         assert_eq!(result.status, SolveStatus::Converged, "seed {seed}");
         assert_eq!(result.iterations, 1, "seed {seed}: one Newton step");
         for j in 0..n {
-            assert!((result.x[j] - sol[j]).abs() <= 1e-9 * (1.0 + sol[j].abs()), "x[{j}]");
+            assert!(
+                (result.x[j] - sol[j]).abs() <= 1e-9 * (1.0 + sol[j].abs()),
+                "x[{j}]"
+            );
         }
         for i in 0..m {
-            assert!((result.y[i] - sol[n + i]).abs() <= 1e-8 * (1.0 + sol[n + i].abs()), "y[{i}]");
+            assert!(
+                (result.y[i] - sol[n + i]).abs() <= 1e-8 * (1.0 + sol[n + i].abs()),
+                "y[{i}]"
+            );
         }
         assert!(result.max_constraint_violation <= 1e-8);
         assert!(result.dual_infeasibility <= 1e-6);
@@ -271,7 +297,11 @@ fn hs071_reaches_the_known_optimum() {
     let p = hs071();
     let (r, log) = solve_logged(&p, IpmOptions::default());
     assert_eq!(r.status, SolveStatus::Converged);
-    assert!((r.objective - 17.014_017_3).abs() < 1e-6, "f = {}", r.objective);
+    assert!(
+        (r.objective - 17.014_017_3).abs() < 1e-6,
+        "f = {}",
+        r.objective
+    );
     let x_star = [1.0, 4.743, 3.82115, 1.37941];
     for j in 0..4 {
         assert!((r.x[j] - x_star[j]).abs() < 1e-3, "x = {:?}", r.x);
@@ -321,7 +351,11 @@ fn rosenbrock_from_the_classic_start() {
     };
     let (r, log) = solve_logged(&p, IpmOptions::default());
     assert_eq!(r.status, SolveStatus::Converged);
-    assert!((r.x[0] - 1.0).abs() < 1e-6 && (r.x[1] - 1.0).abs() < 1e-6, "{:?}", r.x);
+    assert!(
+        (r.x[0] - 1.0).abs() < 1e-6 && (r.x[1] - 1.0).abs() < 1e-6,
+        "{:?}",
+        r.x
+    );
     assert!(r.dual_infeasibility <= 1e-6);
     // The start has an indefinite Hessian direction somewhere on the way: the solver
     // must have taken more than one step.
@@ -484,7 +518,12 @@ fn warm_start_from_the_solution_is_quick() {
     };
     let again = solver.solve(&p, Some(warm), None).expect("ok");
     assert_eq!(again.status, SolveStatus::Converged);
-    assert!(again.iterations < cold.iterations, "{} vs {}", again.iterations, cold.iterations);
+    assert!(
+        again.iterations < cold.iterations,
+        "{} vs {}",
+        again.iterations,
+        cold.iterations
+    );
     assert!((again.objective - cold.objective).abs() < 1e-7);
 }
 
@@ -494,20 +533,32 @@ fn structure_and_option_errors_are_typed() {
     p.jac.rows[3] = 7;
     assert!(matches!(
         IpmSolver::<hopper::solver::ipm::kkt::FaerLdlt>::new(&p, IpmOptions::default()),
-        Err(IpmError::Structure { what: "Jacobian", index: 3, .. })
+        Err(IpmError::Structure {
+            what: "Jacobian",
+            index: 3,
+            ..
+        })
     ));
     let mut p = hs071();
     p.hess.rows[1] = 0;
     p.hess.cols[1] = 1;
     assert!(matches!(
         IpmSolver::<hopper::solver::ipm::kkt::FaerLdlt>::new(&p, IpmOptions::default()),
-        Err(IpmError::Structure { what: "Hessian", index: 1, .. })
+        Err(IpmError::Structure {
+            what: "Hessian",
+            index: 1,
+            ..
+        })
     ));
     let mut p = hs071();
     p.x_l[2] = 6.0;
     assert!(matches!(
         IpmSolver::<hopper::solver::ipm::kkt::FaerLdlt>::new(&p, IpmOptions::default()),
-        Err(IpmError::Bounds { what: "variable", index: 2, .. })
+        Err(IpmError::Bounds {
+            what: "variable",
+            index: 2,
+            ..
+        })
     ));
     let p = hs071();
     let mut o = IpmOptions::default();
@@ -524,9 +575,15 @@ fn structure_and_option_errors_are_typed() {
         z_lower: None,
         z_upper: None,
     };
-    assert!(matches!(s.solve(&p, Some(warm), None), Err(IpmError::Dimension { .. })));
+    assert!(matches!(
+        s.solve(&p, Some(warm), None),
+        Err(IpmError::Dimension { .. })
+    ));
     let rosen_like = Problem { n: 5, ..hs071() };
-    assert!(matches!(s.solve(&rosen_like, None, None), Err(IpmError::Dimension { .. })));
+    assert!(matches!(
+        s.solve(&rosen_like, None, None),
+        Err(IpmError::Dimension { .. })
+    ));
 }
 
 #[test]

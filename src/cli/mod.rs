@@ -1,6 +1,7 @@
 //! Command-line interface (clap derive). Each subcommand lives in its own file.
 
 mod simulate;
+mod solve;
 mod tasks;
 mod verify;
 
@@ -27,6 +28,8 @@ pub struct Cli {
 pub enum Command {
     /// List the built-in tasks.
     Tasks,
+    /// Solve a task (or `all`) by trajectory optimization and write its solution file.
+    Solve(solve::SolveArgs),
     /// Simulate a task with zero controls, or replay the controls of a solution file.
     Simulate(simulate::SimulateArgs),
     /// Re-check a solution file: residuals, cost and the simulator replay of its controls.
@@ -43,6 +46,7 @@ pub fn main() -> ExitCode {
     let cli = Cli::parse();
     let outcome = match cli.command {
         Command::Tasks => tasks::run(),
+        Command::Solve(args) => solve::run(&args),
         Command::Simulate(args) => simulate::run(&args),
         Command::Verify(args) => verify::run(&args),
     };

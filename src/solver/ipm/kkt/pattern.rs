@@ -28,7 +28,11 @@ impl KktPattern {
     /// Never for valid input; entries with an index `≥ dim` are the caller's bug and are
     /// rejected with a panic in debug builds only, so callers validate first (the solver
     /// does, see [`crate::solver::ipm::IpmError`]).
-    pub fn from_entries(dim: usize, entries: &[(usize, usize)], dual: Vec<bool>) -> (Self, Vec<usize>) {
+    pub fn from_entries(
+        dim: usize,
+        entries: &[(usize, usize)],
+        dual: Vec<bool>,
+    ) -> (Self, Vec<usize>) {
         debug_assert_eq!(dual.len(), dim);
         let mut counts = vec![1usize; dim];
         for &(r, c) in entries {

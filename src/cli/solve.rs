@@ -1,0 +1,218 @@
+//! `hopper solve`.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use anyhow::{Context, bail};
+use clap::{Args, ValueEnum};
+use hopper::io::csv::write_trajectory_csv;
+use hopper::ocp::Task;
+use hopper::ocp::tasks::{BUILTIN_TASKS, builtin};
+use hopper::pipeline::{Backend, SolveOutcome, solve_task};
+use hopper::solver::SolveStatus;
+use hopper::solver::ipm::{IpmOptions, IterationRecord, MuStrategy};
+
+/// Which NLP solver to use.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum SolverChoice {
+    /// The native interior-point method (default).
+    Native,
+    /// The system IPOPT library (build with `--features ipopt`).
+    Ipopt,
+}
+
+/// Barrier-parameter strategy.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum MuChoice {
+    /// Fiacco–McCormick monotone decrease (default).
+    Monotone,
+    /// Adaptive (Mehrotra probing in the native solver, IPOPT's own otherwise).
+    Adaptive,
+}
+
+/// Solve one built-in task, or all of them, by trajectory optimization.
+#[derive(Debug, Args)]
+pub struct SolveArgs {
+    /// Task name (see `hopper tasks`) or `all`.
+    pub task: String,
+    /// Output directory: writes DIR/TASK/solution.json and DIR/TASK/trajectory.csv.
+    #[arg(long, value_name = "DIR", default_value_os_t = super::default_out())]
+    pub out: PathBuf,
+    /// NLP solver.
+    #[arg(long, value_enum, default_value_t = SolverChoice::Native)]
+    pub solver: SolverChoice,
+    /// Print only the summary, not the iteration log.
+    #[arg(long, short)]
+    pub quiet: bool,
+    /// Keep the foot above the ground (p_f,y ≥ 0) at every flight knot.
+    #[arg(long)]
+    pub foot_clearance: bool,
+    /// Unilateral contact: the ground can only push (λ_y ≥ 0) at every stance step.
+    #[arg(long)]
+    pub unilateral: bool,
+    /// Scaled overall optimality tolerance (IPOPT's `tol`).
+    #[arg(long, default_value_t = 1e-8)]
+    pub tol: f64,
+    /// Largest unscaled constraint violation at convergence.
+    #[arg(long, default_value_t = 1e-8)]
+    pub constr_viol_tol: f64,
+    /// Largest unscaled dual infeasibility ‖∇f + Jᵀy − z‖∞ at convergence.
+    #[arg(long, default_value_t = 1e-6)]
+    pub dual_inf_tol: f64,
+    /// Iteration limit.
+    #[arg(long, default_value_t = 3000)]
+    pub max_iter: usize,
+    /// Barrier-parameter update rule.
+    #[arg(long, value_enum, default_value_t = MuChoice::Monotone)]
+    pub mu_strategy: MuChoice,
+    /// Extra IPOPT option NAME=VALUE (repeatable; integers, numbers or strings), e.g.
+    /// `--ipopt-option linear_solver=mumps`. Only with `--solver ipopt`.
+    #[arg(long = "ipopt-option", value_name = "NAME=VALUE")]
+    pub ipopt_options: Vec<String>,
+}
+
+impl SolveArgs {
+    fn tasks(&self) -> anyhow::Result<Vec<Task>> {
+        let names: Vec<&str> = if self.task == "all" {
+            BUILTIN_TASKS.to_vec()
+        } else {
+            vec![self.task.as_str()]
+        };
+        names
+            .into_iter()
+            .map(|name| {
+                let mut task = builtin(name).with_context(|| {
+                    format!("unknown task `{name}`; `hopper tasks` lists them, or use `all`")
+                })?;
+                task.options.foot_clearance = self.foot_clearance;
+                task.options.unilateral = self.unilateral;
+                Ok(task)
+            })
+            .collect()
+    }
+
+    /// The backend the options describe.
+    pub fn backend(&self) -> anyhow::Result<Backend> {
+        match self.solver {
+            SolverChoice::Native => {
+                if !self.ipopt_options.is_empty() {
+                    bail!("--ipopt-option needs --solver ipopt");
+                }
+                let mu_strategy = match self.mu_strategy {
+                    MuChoice::Monotone => MuStrategy::Monotone,
+                    MuChoice::Adaptive => {
+                        bail!("--mu-strategy adaptive is not available in the native solver")
+                    }
+                };
+                let options = IpmOptions {
+                    tol: self.tol,
+                    constr_viol_tol: self.constr_viol_tol,
+                    dual_inf_tol: self.dual_inf_tol,
+                    max_iter: self.max_iter,
+                    mu_strategy,
+                    ..IpmOptions::default()
+                };
+                options.validate()?;
+                Ok(Backend::Native(options))
+            }
+            SolverChoice::Ipopt => ipopt_backend(self),
+        }
+    }
+}
+
+#[cfg(feature = "ipopt")]
+fn ipopt_backend(args: &SolveArgs) -> anyhow::Result<Backend> {
+    use hopper::solver::ipopt::{IpoptOptions, MuStrategy as IpoptMu, OptionValue};
+    let mut options = IpoptOptions {
+        tol: args.tol,
+        constr_viol_tol: args.constr_viol_tol,
+        dual_inf_tol: args.dual_inf_tol,
+        max_iter: u32::try_from(args.max_iter).context("--max-iter is too large for IPOPT")?,
+        print_level: if args.quiet { 0 } else { 5 },
+        mu_strategy: match args.mu_strategy {
+            MuChoice::Monotone => IpoptMu::Monotone,
+            MuChoice::Adaptive => IpoptMu::Adaptive,
+        },
+        ..IpoptOptions::default()
+    };
+    for raw in &args.ipopt_options {
+        let Some((name, value)) = raw.split_once('=') else {
+            bail!("--ipopt-option `{raw}`: expected NAME=VALUE");
+        };
+        let value = if let Ok(i) = value.parse::<i32>() {
+            OptionValue::Int(i)
+        } else if let Ok(x) = value.parse::<f64>() {
+            OptionValue::Num(x)
+        } else {
+            OptionValue::Str(value.to_string())
+        };
+        options = options.with_option(name, value);
+    }
+    options.validate()?;
+    Ok(Backend::Ipopt(options))
+}
+
+#[cfg(not(feature = "ipopt"))]
+fn ipopt_backend(_args: &SolveArgs) -> anyhow::Result<Backend> {
+    bail!(
+        "this hopper was built without IPOPT; rebuild with `--features ipopt` (needs Debian's coinor-libipopt-dev)"
+    )
+}
+
+/// Solves, prints, writes; exit status 0 only when every solve converged.
+pub fn run(args: &SolveArgs) -> anyhow::Result<ExitCode> {
+    let backend = args.backend()?;
+    let tasks = args.tasks()?;
+    let mut all_converged = true;
+    for task in &tasks {
+        let outcome = solve_one(task, &backend, args.quiet)?;
+        let dir = args.out.join(&task.name);
+        let json = dir.join("solution.json");
+        outcome.file.write(&json)?;
+        write_trajectory_csv(&outcome.file, &dir.join("trajectory.csv"))?;
+        print_summary(task, &outcome);
+        println!("wrote {} and trajectory.csv", json.display());
+        all_converged &= outcome.result.status == SolveStatus::Converged;
+    }
+    Ok(if all_converged {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(1)
+    })
+}
+
+fn solve_one(task: &Task, backend: &Backend, quiet: bool) -> anyhow::Result<SolveOutcome> {
+    if !quiet {
+        println!(
+            "== {} ({} knots, {})",
+            task.name,
+            task.num_knots(),
+            backend.name()
+        );
+    }
+    let outcome = if quiet || !matches!(backend, Backend::Native(_)) {
+        solve_task(task, backend, None)
+    } else {
+        println!("{}", IterationRecord::HEADER);
+        solve_task(
+            task,
+            backend,
+            Some(&mut |r: &IterationRecord| println!("{r}")),
+        )
+    };
+    outcome.with_context(|| format!("solving {}", task.name))
+}
+
+fn print_summary(task: &Task, o: &SolveOutcome) {
+    let r = &o.result;
+    println!(
+        "{:<13} status {:<17} iterations {:>4}  cost {:>14.6}  max constraint {:.2e}  max dual {:.2e}  {:.2} ms",
+        task.name,
+        r.status.as_str(),
+        r.iterations,
+        o.file.solver.cost.unwrap_or(f64::NAN),
+        o.residuals.max(),
+        r.dual_infeasibility,
+        o.solve_seconds * 1e3
+    );
+}
