@@ -53,8 +53,10 @@ pub struct SolveArgs {
     /// Scaled overall optimality tolerance (IPOPT's `tol`).
     #[arg(long, default_value_t = 1e-8)]
     pub tol: f64,
-    /// Largest unscaled constraint violation at convergence.
-    #[arg(long, default_value_t = 1e-8)]
+    /// Largest unscaled constraint violation at convergence. PROBLEM.md §4 asks for 1e-8; the
+    /// default is stricter so that the simulator's replay of the controls reproduces the
+    /// states to 1e-6 even on the flips, whose flight amplifies residuals ~10⁵-fold.
+    #[arg(long, default_value_t = 1e-11)]
     pub constr_viol_tol: f64,
     /// Largest unscaled dual infeasibility ‖∇f + Jᵀy − z‖∞ at convergence.
     #[arg(long, default_value_t = 1e-6)]
