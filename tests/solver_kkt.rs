@@ -7,7 +7,10 @@ use nalgebra::{DMatrix, DVector, SymmetricEigen};
 struct Lcg(u64);
 impl Lcg {
     fn next(&mut self) -> f64 {
-        self.0 = self.0.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        self.0 = self
+            .0
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
         ((self.0 >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
     }
     fn below(&mut self, k: usize) -> usize {
@@ -18,21 +21,34 @@ impl Lcg {
 /// A random KKT-shaped matrix [H Jᵀ; J −D]: sparse symmetric H (indefinite when
 /// `shift < 0`), sparse J, D ≥ 0 diagonal. Returns coordinate entries (duplicates
 /// included) and the dense matrix.
-fn random_kkt(rng: &mut Lcg, n: usize, m: usize, shift: f64, couplings: usize) -> (Vec<(usize, usize)>, Vec<f64>, DMatrix<f64>) {
+fn random_kkt(
+    rng: &mut Lcg,
+    n: usize,
+    m: usize,
+    shift: f64,
+    couplings: usize,
+) -> (Vec<(usize, usize)>, Vec<f64>, DMatrix<f64>) {
     let dim = n + m;
     let mut entries = Vec::new();
     let mut values = Vec::new();
     let mut dense = DMatrix::zeros(dim, dim);
-    let mut add = |r: usize, c: usize, v: f64, entries: &mut Vec<(usize, usize)>, values: &mut Vec<f64>| {
-        entries.push((r, c));
-        values.push(v);
-        dense[(r, c)] += v;
-        if r != c {
-            dense[(c, r)] += v;
-        }
-    };
+    let mut add =
+        |r: usize, c: usize, v: f64, entries: &mut Vec<(usize, usize)>, values: &mut Vec<f64>| {
+            entries.push((r, c));
+            values.push(v);
+            dense[(r, c)] += v;
+            if r != c {
+                dense[(c, r)] += v;
+            }
+        };
     for j in 0..n {
-        add(j, j, 1.0 + shift * (rng.next() + 1.0), &mut entries, &mut values);
+        add(
+            j,
+            j,
+            1.0 + shift * (rng.next() + 1.0),
+            &mut entries,
+            &mut values,
+        );
     }
     for _ in 0..couplings {
         let (r, c) = (rng.below(n), rng.below(n));
@@ -49,7 +65,11 @@ fn random_kkt(rng: &mut Lcg, n: usize, m: usize, shift: f64, couplings: usize) -
                 add(j, n + i, rng.next() * 2.0, &mut entries, &mut values);
             }
         }
-        let d = if rng.next() > 0.0 { 0.0 } else { 0.5 * (rng.next() + 1.0) };
+        let d = if rng.next() > 0.0 {
+            0.0
+        } else {
+            0.5 * (rng.next() + 1.0)
+        };
         add(n + i, n + i, -d, &mut entries, &mut values);
     }
     (entries, values, dense)
@@ -108,7 +128,10 @@ fn counted_inertia_matches_dense_eigenvalues_and_solves_are_accurate() {
         checked += 1;
     }
     assert!(checked > 200, "only {checked} nonsingular cases");
-    assert!(indefinite_h > 50, "only {indefinite_h} cases with wrong inertia");
+    assert!(
+        indefinite_h > 50,
+        "only {indefinite_h} cases with wrong inertia"
+    );
 }
 
 #[test]
@@ -134,16 +157,27 @@ fn inertia_of_dense_kkt_matrices_supernodal_factorization() {
         let mut solver =
             FaerLdlt::with_kind(&pattern, FactorizationKind::Supernodal).expect("analysis");
         supernodal += usize::from(solver.is_supernodal());
-        assert_eq!(solver.factor(&values).expect("right length"), inertia, "case {case}");
+        assert_eq!(
+            solver.factor(&values).expect("right length"),
+            inertia,
+            "case {case}"
+        );
         let b = DVector::from_fn(n + m, |_, _| rng.next());
         let mut x = b.as_slice().to_vec();
         solver.solve(&mut x).expect("factored");
         let residual = &dense * DVector::from_column_slice(&x) - &b;
-        assert!(residual.amax() <= 1e-8 * (1.0 + b.amax()), "case {case}: {}", residual.amax());
+        assert!(
+            residual.amax() <= 1e-8 * (1.0 + b.amax()),
+            "case {case}: {}",
+            residual.amax()
+        );
         checked += 1;
     }
     assert!(checked >= 15, "only {checked} nonsingular cases");
-    assert!(supernodal >= 15, "only {supernodal} supernodal factorizations");
+    assert!(
+        supernodal >= 15,
+        "only {supernodal} supernodal factorizations"
+    );
 }
 
 #[test]

@@ -1,12 +1,14 @@
 //! The native interior-point solver on a stage-structured optimal-control problem: a
 //! damped pendulum swing-up by implicit Euler (tests/solver_common/pendulum.rs).
+// Index loops over the problem's vectors read like the formulas they check.
+#![allow(clippy::needless_range_loop)]
 
 #[path = "solver_common/pendulum.rs"]
 mod pendulum;
 
 use hopper::solver::Nlp;
-use hopper::solver::ipm::{IpmOptions, IpmSolver, IterationRecord, WarmStart};
 use hopper::solver::SolveStatus;
+use hopper::solver::ipm::{IpmOptions, IpmSolver, IterationRecord, WarmStart};
 use pendulum::Pendulum;
 
 fn solve(p: &Pendulum) -> (hopper::solver::SolveResult, Vec<IterationRecord>) {
@@ -40,7 +42,12 @@ fn pendulum_swing_up_converges_to_the_strict_tolerance() {
         let (mut gl, mut gu) = (g.clone(), g.clone());
         p.constraint_bounds(&mut gl, &mut gu);
         for i in 0..g.len() {
-            assert!((g[i] - gl[i]).abs() <= 1e-8, "row {i}: {} vs {}", g[i], gl[i]);
+            assert!(
+                (g[i] - gl[i]).abs() <= 1e-8,
+                "row {i}: {} vs {}",
+                g[i],
+                gl[i]
+            );
         }
         let n = p.num_variables();
         let (mut xl, mut xu) = (vec![0.0; n], vec![0.0; n]);
@@ -77,8 +84,10 @@ fn pendulum_warm_start_from_a_perturbed_solution() {
     let cold = solver.solve(&p, None, None).expect("matching");
     assert_eq!(cold.status, SolveStatus::Converged);
     let x: Vec<f64> = cold.x.iter().map(|v| v * 1.001).collect();
-    let mut opts = IpmOptions::default();
-    opts.mu_init = 1e-4;
+    let opts = IpmOptions {
+        mu_init: 1e-4,
+        ..IpmOptions::default()
+    };
     solver.set_options(opts).expect("valid");
     let warm = WarmStart {
         x: &x,
@@ -89,5 +98,10 @@ fn pendulum_warm_start_from_a_perturbed_solution() {
     let r = solver.solve(&p, Some(warm), None).expect("matching");
     assert_eq!(r.status, SolveStatus::Converged);
     assert!((r.objective - cold.objective).abs() <= 1e-6 * (1.0 + cold.objective.abs()));
-    assert!(r.iterations < cold.iterations, "{} vs {}", r.iterations, cold.iterations);
+    assert!(
+        r.iterations < cold.iterations,
+        "{} vs {}",
+        r.iterations,
+        cold.iterations
+    );
 }

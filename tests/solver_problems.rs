@@ -1,8 +1,14 @@
 //! The native interior-point solver on small problems with known solutions.
+// Dense index loops over tiny vectors read like the formulas they check.
+#![allow(clippy::needless_range_loop)]
 
 use hopper::solver::ipm::{IpmError, IpmOptions, IpmSolver, IterationRecord, WarmStart};
 use hopper::solver::{EvalError, Nlp, SolveResult, SolveStatus, SparsityPattern};
 use nalgebra::{DMatrix, DVector};
+
+type ScalarFn = dyn Fn(&[f64]) -> f64;
+type VectorFn = dyn Fn(&[f64], &mut [f64]);
+type HessianFn = dyn Fn(&[f64], f64, &[f64], &mut [f64]);
 
 /// A problem given by closures over dense derivative rules (test helper).
 struct Problem {
@@ -13,13 +19,13 @@ struct Problem {
     g_l: Vec<f64>,
     g_u: Vec<f64>,
     x0: Vec<f64>,
-    f: Box<dyn Fn(&[f64]) -> f64>,
-    grad: Box<dyn Fn(&[f64], &mut [f64])>,
-    g: Box<dyn Fn(&[f64], &mut [f64])>,
+    f: Box<ScalarFn>,
+    grad: Box<VectorFn>,
+    g: Box<VectorFn>,
     jac: SparsityPattern,
-    jac_v: Box<dyn Fn(&[f64], &mut [f64])>,
+    jac_v: Box<VectorFn>,
     hess: SparsityPattern,
-    hess_v: Box<dyn Fn(&[f64], f64, &[f64], &mut [f64])>,
+    hess_v: Box<HessianFn>,
 }
 
 impl Nlp for Problem {
@@ -115,13 +121,24 @@ fn solve_logged(nlp: &dyn Nlp, options: IpmOptions) -> (SolveResult, Vec<Iterati
 struct Lcg(u64);
 impl Lcg {
     fn next(&mut self) -> f64 {
-        self.0 = self.0.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        self.0 = self
+            .0
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
         ((self.0 >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
     }
 }
 
+/// The data of an equality-constrained QP.
+struct Qp {
+    q: DMatrix<f64>,
+    c: DVector<f64>,
+    a: DMatrix<f64>,
+    b: DVector<f64>,
+}
+
 /// min ½ xᵀQx + cᵀx s.t. A x = b, Q positive definite, no bounds.
-fn equality_qp(seed: u64, x0: Vec<f64>) -> (Problem, DMatrix<f64>, DVector<f64>, DMatrix<f64>, DVector<f64>) {
+fn equality_qp(seed: u64, x0: Vec<f64>) -> (Problem, Qp) {
     let (n, m) = (6, 3);
     let mut rng = Lcg(seed);
     let b_mat = DMatrix::from_fn(n, n, |_, _| rng.next());
@@ -129,22 +146,24 @@ fn equality_qp(seed: u64, x0: Vec<f64>) -> (Problem, DMatrix<f64>, DVector<f64>,
     let c = DVector::from_fn(n, |_, _| rng.next());
     let a = DMatrix::from_fn(m, n, |_, _| rng.next());
     let b = DVector::from_fn(m, |_, _| rng.next());
-    let (q1, q2, q3, c1, a1, a2, b1) = (q.clone(), q.clone(), q.clone(), c.clone(), a.clone(), a.clone(), b.clone());
+    let data = Qp { q, c, a, b };
+    let (q1, q2, q3) = (data.q.clone(), data.q.clone(), data.q.clone());
+    let (c1, c2) = (data.c.clone(), data.c.clone());
+    let (a1, a2) = (data.a.clone(), data.a.clone());
     let p = Problem {
         n,
         m,
         x_l: vec![f64::NEG_INFINITY; n],
         x_u: vec![f64::INFINITY; n],
-        g_l: b.iter().copied().collect(),
-        g_u: b.iter().copied().collect(),
+        g_l: data.b.iter().copied().collect(),
+        g_u: data.b.iter().copied().collect(),
         x0,
         f: Box::new(move |x| {
             let x = DVector::from_column_slice(x);
             0.5 * (x.transpose() * &q1 * &x)[(0, 0)] + c1.dot(&x)
         }),
         grad: Box::new(move |x, g| {
-            let xv = DVector::from_column_slice(x);
-            let r = &q2 * xv + &c;
+            let r = &q2 * DVector::from_column_slice(x) + &c2;
             g.copy_from_slice(r.as_slice());
         }),
         g: Box::new(move |x, g| {
@@ -172,15 +191,7 @@ fn equality_qp(seed: u64, x0: Vec<f64>) -> (Problem, DMatrix<f64>, DVector<f64>,
             }
         }),
     };
-    let _ = b1;
-    let qd = q;
-    let cd = DVector::from_fn(n, |i, _| {
-        let mut rng2 = Lcg(seed);
-        let _ = &mut rng2;
-        i as f64
-    });
-    let _ = cd;
-    (p, qd, DVector::zeros(0), a, b)
+    (p, data)
 }
 
 #[test]
@@ -188,10 +199,8 @@ fn equality_qp_converges_in_one_newton_step_from_any_start() {
     for (seed, start) in [(1u64, 0.0), (7, 5.0), (42, -30.0), (99, 1e3)] {
         let mut rng = Lcg(seed + 1000);
         let x0: Vec<f64> = (0..6).map(|_| start * (1.0 + rng.next())).collect();
-        let (p, q, _, a, b) = equality_qp(seed, x0);
+        let (p, Qp { q, c, a, b }) = equality_qp(seed, x0);
         // Dense KKT solution: [Q Aᵀ; A 0] [x; y] = [−c; b].
-        let mut c = vec![0.0; 6];
-        (p.grad)(&[0.0; 6], &mut c);
         let (n, m) = (6, 3);
         let mut k = DMatrix::zeros(n + m, n + m);
         k.view_mut((0, 0), (n, n)).copy_from(&q);
@@ -209,10 +218,16 @@ fn equality_qp_converges_in_one_newton_step_from_any_start() {
         assert_eq!(result.status, SolveStatus::Converged, "seed {seed}");
         assert_eq!(result.iterations, 1, "seed {seed}: one Newton step");
         for j in 0..n {
-            assert!((result.x[j] - sol[j]).abs() <= 1e-9 * (1.0 + sol[j].abs()), "x[{j}]");
+            assert!(
+                (result.x[j] - sol[j]).abs() <= 1e-9 * (1.0 + sol[j].abs()),
+                "x[{j}]"
+            );
         }
         for i in 0..m {
-            assert!((result.y[i] - sol[n + i]).abs() <= 1e-8 * (1.0 + sol[n + i].abs()), "y[{i}]");
+            assert!(
+                (result.y[i] - sol[n + i]).abs() <= 1e-8 * (1.0 + sol[n + i].abs()),
+                "y[{i}]"
+            );
         }
         assert!(result.max_constraint_violation <= 1e-8);
         assert!(result.dual_infeasibility <= 1e-6);
@@ -271,7 +286,11 @@ fn hs071_reaches_the_known_optimum() {
     let p = hs071();
     let (r, log) = solve_logged(&p, IpmOptions::default());
     assert_eq!(r.status, SolveStatus::Converged);
-    assert!((r.objective - 17.014_017_3).abs() < 1e-6, "f = {}", r.objective);
+    assert!(
+        (r.objective - 17.014_017_3).abs() < 1e-6,
+        "f = {}",
+        r.objective
+    );
     let x_star = [1.0, 4.743, 3.82115, 1.37941];
     for j in 0..4 {
         assert!((r.x[j] - x_star[j]).abs() < 1e-3, "x = {:?}", r.x);
@@ -321,7 +340,11 @@ fn rosenbrock_from_the_classic_start() {
     };
     let (r, log) = solve_logged(&p, IpmOptions::default());
     assert_eq!(r.status, SolveStatus::Converged);
-    assert!((r.x[0] - 1.0).abs() < 1e-6 && (r.x[1] - 1.0).abs() < 1e-6, "{:?}", r.x);
+    assert!(
+        (r.x[0] - 1.0).abs() < 1e-6 && (r.x[1] - 1.0).abs() < 1e-6,
+        "{:?}",
+        r.x
+    );
     assert!(r.dual_infeasibility <= 1e-6);
     // The start has an indefinite Hessian direction somewhere on the way: the solver
     // must have taken more than one step.
@@ -473,8 +496,10 @@ fn warm_start_from_the_solution_is_quick() {
     let mut solver: IpmSolver = IpmSolver::new(&p, IpmOptions::default()).expect("valid");
     let cold = solver.solve(&p, None, None).expect("ok");
     assert_eq!(cold.status, SolveStatus::Converged);
-    let mut opts = IpmOptions::default();
-    opts.mu_init = 1e-6;
+    let opts = IpmOptions {
+        mu_init: 1e-6,
+        ..IpmOptions::default()
+    };
     solver.set_options(opts).expect("valid");
     let warm = WarmStart {
         x: &cold.x,
@@ -484,7 +509,12 @@ fn warm_start_from_the_solution_is_quick() {
     };
     let again = solver.solve(&p, Some(warm), None).expect("ok");
     assert_eq!(again.status, SolveStatus::Converged);
-    assert!(again.iterations < cold.iterations, "{} vs {}", again.iterations, cold.iterations);
+    assert!(
+        again.iterations < cold.iterations,
+        "{} vs {}",
+        again.iterations,
+        cold.iterations
+    );
     assert!((again.objective - cold.objective).abs() < 1e-7);
 }
 
@@ -494,24 +524,38 @@ fn structure_and_option_errors_are_typed() {
     p.jac.rows[3] = 7;
     assert!(matches!(
         IpmSolver::<hopper::solver::ipm::kkt::FaerLdlt>::new(&p, IpmOptions::default()),
-        Err(IpmError::Structure { what: "Jacobian", index: 3, .. })
+        Err(IpmError::Structure {
+            what: "Jacobian",
+            index: 3,
+            ..
+        })
     ));
     let mut p = hs071();
     p.hess.rows[1] = 0;
     p.hess.cols[1] = 1;
     assert!(matches!(
         IpmSolver::<hopper::solver::ipm::kkt::FaerLdlt>::new(&p, IpmOptions::default()),
-        Err(IpmError::Structure { what: "Hessian", index: 1, .. })
+        Err(IpmError::Structure {
+            what: "Hessian",
+            index: 1,
+            ..
+        })
     ));
     let mut p = hs071();
     p.x_l[2] = 6.0;
     assert!(matches!(
         IpmSolver::<hopper::solver::ipm::kkt::FaerLdlt>::new(&p, IpmOptions::default()),
-        Err(IpmError::Bounds { what: "variable", index: 2, .. })
+        Err(IpmError::Bounds {
+            what: "variable",
+            index: 2,
+            ..
+        })
     ));
     let p = hs071();
-    let mut o = IpmOptions::default();
-    o.tol = -1.0;
+    let o = IpmOptions {
+        tol: -1.0,
+        ..IpmOptions::default()
+    };
     assert!(matches!(
         IpmSolver::<hopper::solver::ipm::kkt::FaerLdlt>::new(&p, o),
         Err(IpmError::InvalidOption { name: "tol", .. })
@@ -524,9 +568,15 @@ fn structure_and_option_errors_are_typed() {
         z_lower: None,
         z_upper: None,
     };
-    assert!(matches!(s.solve(&p, Some(warm), None), Err(IpmError::Dimension { .. })));
+    assert!(matches!(
+        s.solve(&p, Some(warm), None),
+        Err(IpmError::Dimension { .. })
+    ));
     let rosen_like = Problem { n: 5, ..hs071() };
-    assert!(matches!(s.solve(&rosen_like, None, None), Err(IpmError::Dimension { .. })));
+    assert!(matches!(
+        s.solve(&rosen_like, None, None),
+        Err(IpmError::Dimension { .. })
+    ));
 }
 
 #[test]

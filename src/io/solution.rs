@@ -175,11 +175,10 @@ impl SolutionFile {
             path: path.to_path_buf(),
             source,
         })?;
-        let file: SolutionFile =
-            serde_json::from_str(&text).map_err(|source| IoError::Parse {
-                path: path.to_path_buf(),
-                source,
-            })?;
+        let file: SolutionFile = serde_json::from_str(&text).map_err(|source| IoError::Parse {
+            path: path.to_path_buf(),
+            source,
+        })?;
         file.validate()?;
         Ok(file)
     }

@@ -177,7 +177,13 @@ impl Nlp for Pendulum {
         }
         p
     }
-    fn hessian_values(&self, x: &[f64], sigma: f64, y: &[f64], v: &mut [f64]) -> Result<(), EvalError> {
+    fn hessian_values(
+        &self,
+        x: &[f64],
+        sigma: f64,
+        y: &[f64],
+        v: &mut [f64],
+    ) -> Result<(), EvalError> {
         let h = self.h;
         let mut i = 0;
         for _ in 0..self.steps() {

@@ -99,8 +99,7 @@ impl IpmOptions {
         positive("compl_inf_tol", self.compl_inf_tol)?;
         positive("mu_init", self.mu_init)?;
         open_unit("mu_linear_decrease_factor", self.mu_linear_decrease_factor)?;
-        if !(self.mu_superlinear_decrease_power > 1.0 && self.mu_superlinear_decrease_power < 2.0)
-        {
+        if !(self.mu_superlinear_decrease_power > 1.0 && self.mu_superlinear_decrease_power < 2.0) {
             return Err(invalid(
                 "mu_superlinear_decrease_power",
                 self.mu_superlinear_decrease_power,
@@ -120,7 +119,10 @@ impl IpmOptions {
             ));
         }
         open_half("warm_start_bound_push", self.warm_start_bound_push)?;
-        positive("warm_start_mult_bound_push", self.warm_start_mult_bound_push)?;
+        positive(
+            "warm_start_mult_bound_push",
+            self.warm_start_mult_bound_push,
+        )?;
         if self.kappa_sigma.is_nan() || self.kappa_sigma < 1.0 {
             return Err(invalid("kappa_sigma", self.kappa_sigma, "must be ≥ 1"));
         }

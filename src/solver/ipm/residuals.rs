@@ -11,7 +11,12 @@ const S_MAX: f64 = 100.0;
 
 /// The constraint residual `c` (eq rows `g − g_L`, inequality rows `g − s`, free rows 0)
 /// into `c`; returns (‖c‖₁, ‖c‖∞).
-pub(crate) fn constraint_residual(layout: &Layout, g: &[f64], s: &[f64], c: &mut [f64]) -> (f64, f64) {
+pub(crate) fn constraint_residual(
+    layout: &Layout,
+    g: &[f64],
+    s: &[f64],
+    c: &mut [f64],
+) -> (f64, f64) {
     let mut l1 = 0.0;
     let mut linf = 0.0f64;
     for i in 0..layout.m {
@@ -46,7 +51,11 @@ pub(crate) fn lagrangian_gradients(
     lag_s: &mut [f64],
 ) {
     for j in 0..layout.n {
-        lag_x[j] = if layout.fixed[j] { 0.0 } else { grad[j] + jty[j] };
+        lag_x[j] = if layout.fixed[j] {
+            0.0
+        } else {
+            grad[j] + jty[j]
+        };
     }
     for (k, &j) in layout.x_lower.iter().enumerate() {
         lag_x[j] -= it.zl[k];
@@ -122,11 +131,19 @@ impl Errors {
     /// IPOPT's scaled barrier error E_μ (E₀ for μ = 0); `compl_mu` is the complementarity
     /// against target μ.
     pub fn scaled(&self, compl_mu: f64) -> f64 {
-        (self.dual / self.s_d).max(self.primal).max(compl_mu / self.s_c)
+        (self.dual / self.s_d)
+            .max(self.primal)
+            .max(compl_mu / self.s_c)
     }
 
     /// Collects the error measures.
-    pub fn compute(layout: &Layout, it: &Iterate, lag_x: &[f64], lag_s: &[f64], theta: (f64, f64)) -> Self {
+    pub fn compute(
+        layout: &Layout,
+        it: &Iterate,
+        lag_x: &[f64],
+        lag_s: &[f64],
+        theta: (f64, f64),
+    ) -> Self {
         let dual_x = inf_norm(lag_x);
         let (s_d, s_c) = error_scaling(it);
         Self {
@@ -192,7 +209,14 @@ pub(crate) fn barrier_objective(layout: &Layout, f: f64, x: &[f64], s: &[f64], m
 
 /// Gradients of the barrier terms (without ∇f) with respect to x and s, added into
 /// `phi_x` (n) and written into `phi_s` (ns).
-pub(crate) fn barrier_gradient(layout: &Layout, x: &[f64], s: &[f64], mu: f64, phi_x: &mut [f64], phi_s: &mut [f64]) {
+pub(crate) fn barrier_gradient(
+    layout: &Layout,
+    x: &[f64],
+    s: &[f64],
+    mu: f64,
+    phi_x: &mut [f64],
+    phi_s: &mut [f64],
+) {
     phi_s.fill(0.0);
     for &j in &layout.x_lower {
         phi_x[j] -= mu / (x[j] - layout.x_l[j]);
@@ -223,11 +247,11 @@ pub(crate) fn barrier_gradient(layout: &Layout, x: &[f64], s: &[f64], mu: f64, p
 /// Largest violation of the constraint bounds by g and of the variable bounds by x.
 pub(crate) fn bound_violation(layout: &Layout, x: &[f64], g: &[f64]) -> f64 {
     let mut v = 0.0f64;
-    for i in 0..layout.m {
-        v = v.max(layout.g_l[i] - g[i]).max(g[i] - layout.g_u[i]);
+    for ((&gi, &l), &u) in g.iter().zip(&layout.g_l).zip(&layout.g_u) {
+        v = v.max(l - gi).max(gi - u);
     }
-    for j in 0..layout.n {
-        v = v.max(layout.x_l[j] - x[j]).max(x[j] - layout.x_u[j]);
+    for ((&xj, &l), &u) in x.iter().zip(&layout.x_l).zip(&layout.x_u) {
+        v = v.max(l - xj).max(xj - u);
     }
     v
 }

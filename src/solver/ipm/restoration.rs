@@ -151,7 +151,8 @@ impl Nlp for RestorationNlp<'_> {
         values: &mut [f64],
     ) -> Result<(), EvalError> {
         let (n, nh) = (self.layout.n, self.layout.hess.len());
-        self.orig.hessian_values(&x[..n], 0.0, y, &mut values[..nh])?;
+        self.orig
+            .hessian_values(&x[..n], 0.0, y, &mut values[..nh])?;
         for j in 0..n {
             values[nh + j] = objective_factor * self.zeta * self.dr2[j];
         }
@@ -282,8 +283,13 @@ impl<K: KktSolver> IpmSolver<K> {
         match outcome {
             Outcome::Stopped => {}
             Outcome::Converged => {
-                let (_, theta_inf) =
-                    original_theta(outer_layout, &inner.layout, &inner.ws.it, &inner.ws.g, g_orig);
+                let (_, theta_inf) = original_theta(
+                    outer_layout,
+                    &inner.layout,
+                    &inner.ws.it,
+                    &inner.ws.g,
+                    g_orig,
+                );
                 if theta_inf > self.options.constr_viol_tol {
                     return Err(Outcome::Infeasible);
                 }
@@ -361,4 +367,3 @@ fn original_theta(
     }
     (l1, linf)
 }
-

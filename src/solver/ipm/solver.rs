@@ -3,6 +3,7 @@
 
 use std::time::Instant;
 
+use super::IpmError;
 use super::assembly::KktAssembly;
 use super::filter::Filter;
 use super::iterate::{Iterate, inf_norm};
@@ -15,7 +16,6 @@ use super::residuals::{
     constraint_residual, jac_t_mul, lagrangian_gradients,
 };
 use super::restoration::RestorationBuffers;
-use super::IpmError;
 use crate::solver::{EvalError, Nlp, SolveResult, SolveStatus};
 
 /// IPOPT's filter and line-search constants (Wächter & Biegler 2006, §2 and §3).
@@ -73,6 +73,9 @@ pub struct WarmStart<'a> {
     /// Upper-bound multipliers z_U (n, entries without a bound are ignored).
     pub z_upper: Option<&'a [f64]>,
 }
+
+/// A stop test asked after every accepted step with the layout, the iterate and g(x).
+pub(crate) type StopHook<'a> = dyn FnMut(&Layout, &Iterate, &[f64]) -> bool + 'a;
 
 /// How the core iteration ended (the restoration phase needs more than [`SolveStatus`]).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -205,6 +208,11 @@ impl<K: KktSolver> IpmSolver<K> {
         })
     }
 
+    /// The structure of the reduced KKT matrix (variables first, then constraints).
+    pub fn kkt_pattern(&self) -> &super::kkt::KktPattern {
+        &self.asm.pattern
+    }
+
     /// The options in use.
     pub fn options(&self) -> &IpmOptions {
         &self.options
@@ -287,9 +295,9 @@ impl<K: KktSolver> IpmSolver<K> {
             }
         }
         let mut y = ws.it.y.clone();
-        for i in 0..layout.m {
-            if layout.rows[i] == RowKind::Free {
-                y[i] = 0.0;
+        for (yi, kind) in y.iter_mut().zip(&layout.rows) {
+            if *kind == RowKind::Free {
+                *yi = 0.0;
             }
         }
         let dual = inf_norm(&ws.lag_x);
@@ -314,7 +322,7 @@ impl<K: KktSolver> IpmSolver<K> {
         nlp: &dyn Nlp,
         warm: Option<WarmStart<'_>>,
         callback: &mut dyn FnMut(&IterationRecord),
-        mut hook: Option<&mut dyn FnMut(&Layout, &Iterate, &[f64]) -> bool>,
+        mut hook: Option<&mut StopHook<'_>>,
         iter_offset: usize,
     ) -> (Outcome, usize) {
         let opts = self.options.clone();
@@ -455,7 +463,8 @@ impl<K: KktSolver> IpmSolver<K> {
         nlp.gradient(&ws.it.x, &mut ws.grad)?;
         nlp.constraints(&ws.it.x, &mut ws.g)?;
         nlp.jacobian_values(&ws.it.x, &mut ws.jac)?;
-        if !ws.f.is_finite() || !all_finite(&ws.grad) || !all_finite(&ws.g) || !all_finite(&ws.jac) {
+        if !ws.f.is_finite() || !all_finite(&ws.grad) || !all_finite(&ws.g) || !all_finite(&ws.jac)
+        {
             return Err(EvalError("non-finite value at the current point".into()));
         }
         Ok(())
@@ -468,7 +477,14 @@ impl<K: KktSolver> IpmSolver<K> {
         let ws = &mut self.ws;
         let theta = constraint_residual(layout, &ws.g, &ws.it.s, &mut ws.c);
         jac_t_mul(layout, &ws.jac, &ws.it.y, &mut ws.jty);
-        lagrangian_gradients(layout, &ws.it, &ws.grad, &ws.jty, &mut ws.lag_x, &mut ws.lag_s);
+        lagrangian_gradients(
+            layout,
+            &ws.it,
+            &ws.grad,
+            &ws.jty,
+            &mut ws.lag_x,
+            &mut ws.lag_s,
+        );
         Errors::compute(layout, &ws.it, &ws.lag_x, &ws.lag_s, theta)
     }
 
@@ -542,7 +558,14 @@ impl<K: KktSolver> IpmSolver<K> {
         ws.it.y.fill(0.0);
         // lag_x with y = 0: ∇f − z_L + z_U; lag_s with y = 0: −v_L + v_U.
         jac_t_mul(layout, &ws.jac, &ws.it.y, &mut ws.jty);
-        lagrangian_gradients(layout, &ws.it, &ws.grad, &ws.jty, &mut ws.lag_x, &mut ws.lag_s);
+        lagrangian_gradients(
+            layout,
+            &ws.it,
+            &ws.grad,
+            &ws.jty,
+            &mut ws.lag_x,
+            &mut ws.lag_s,
+        );
         for j in 0..n {
             ws.diag_x[j] = 1.0;
             ws.rhs[j] = -ws.lag_x[j];
@@ -562,8 +585,8 @@ impl<K: KktSolver> IpmSolver<K> {
             Ok(inertia) => inertia == expected_inertia(n, m),
             Err(_) => false,
         };
-        let solved = ok
-            && matches!(self.linear.solve(&mut ws.rhs), Ok(r) if r <= MAX_RESIDUAL_RATIO);
+        let solved =
+            ok && matches!(self.linear.solve(&mut ws.rhs), Ok(r) if r <= MAX_RESIDUAL_RATIO);
         let y_ls = &ws.rhs[n..];
         if solved && all_finite(y_ls) && inf_norm(y_ls) <= self.options.constr_mult_init_max {
             ws.it.y.copy_from_slice(y_ls);
@@ -705,14 +728,10 @@ impl<K: KktSolver> IpmSolver<K> {
             };
         }
         let c = if soc { &ws.c_soc } else { &ws.c };
-        for i in 0..m {
-            ws.rhs[n + i] = match layout.rows[i] {
-                RowKind::Equality => -c[i],
-                RowKind::Inequality(k) => {
-                    let r_s = ws.phi_s[k] - ws.it.y[i];
-                    let d_inv = ws.d_s_inv[k];
-                    -(c[i] + r_s * d_inv)
-                }
+        for (i, (r, &ci)) in ws.rhs[n..].iter_mut().zip(c).enumerate() {
+            *r = match layout.rows[i] {
+                RowKind::Equality => -ci,
+                RowKind::Inequality(k) => -(ci + (ws.phi_s[k] - ws.it.y[i]) * ws.d_s_inv[k]),
                 RowKind::Free => 0.0,
             };
         }
@@ -798,7 +817,14 @@ impl<K: KktSolver> IpmSolver<K> {
             }
             if self.eval_trial(nlp) {
                 if tiny {
-                    return Some(self.finish_trial(alpha, tau, StepKind::Tiny, trials, None, false));
+                    return Some(self.finish_trial(
+                        alpha,
+                        tau,
+                        StepKind::Tiny,
+                        trials,
+                        None,
+                        false,
+                    ));
                 }
                 let (theta_t, phi_t) = self.trial_merit(mu);
                 if let Some(f_type) = test.accepts(&self.ws.filter, alpha, theta_t, phi_t) {
@@ -821,7 +847,8 @@ impl<K: KktSolver> IpmSolver<K> {
                         }
                         let alpha_soc = {
                             let ws = &mut self.ws;
-                            let a = fraction_to_boundary_primal(&self.layout, &ws.it, &ws.dir_soc, tau);
+                            let a =
+                                fraction_to_boundary_primal(&self.layout, &ws.it, &ws.dir_soc, tau);
                             ws.trial.set_primal_step(&ws.it, a, &ws.dir_soc);
                             a
                         };
@@ -829,9 +856,13 @@ impl<K: KktSolver> IpmSolver<K> {
                             break;
                         }
                         let (theta_soc, phi_soc) = self.trial_merit(mu);
-                        if let Some(f_type) = test.accepts(&self.ws.filter, alpha, theta_soc, phi_soc) {
+                        if let Some(f_type) =
+                            test.accepts(&self.ws.filter, alpha, theta_soc, phi_soc)
+                        {
                             let (kind, augment) = kind_of(f_type, true, &test);
-                            return Some(self.finish_trial(alpha_soc, tau, kind, trials, augment, true));
+                            return Some(
+                                self.finish_trial(alpha_soc, tau, kind, trials, augment, true),
+                            );
                         }
                         if theta_soc > KAPPA_SOC * theta_old {
                             break;
@@ -927,7 +958,9 @@ impl<K: KktSolver> IpmSolver<K> {
         nlp.gradient(&ws.it.x, &mut ws.grad)?;
         nlp.jacobian_values(&ws.it.x, &mut ws.jac)?;
         if !all_finite(&ws.grad) || !all_finite(&ws.jac) {
-            return Err(EvalError("non-finite derivative at the accepted point".into()));
+            return Err(EvalError(
+                "non-finite derivative at the accepted point".into(),
+            ));
         }
         Ok(())
     }
@@ -970,7 +1003,8 @@ impl Acceptance {
             let armijo = phi_t <= self.phi + ETA_PHI * alpha * self.grad_phi_d;
             return if armijo { Some(true) } else { None };
         }
-        if theta_t <= (1.0 - GAMMA_THETA) * self.theta || phi_t <= self.phi - GAMMA_PHI * self.theta {
+        if theta_t <= (1.0 - GAMMA_THETA) * self.theta || phi_t <= self.phi - GAMMA_PHI * self.theta
+        {
             Some(false)
         } else {
             None
@@ -1042,7 +1076,12 @@ pub(crate) fn push_into(x: f64, l: f64, u: f64, k1: f64, k2: f64) -> f64 {
 
 /// Largest α ∈ (0, 1] with x + α Δx, s + α Δs at least a fraction 1 − τ of their distance
 /// to the bounds away from them.
-pub(crate) fn fraction_to_boundary_primal(layout: &Layout, it: &Iterate, dir: &Iterate, tau: f64) -> f64 {
+pub(crate) fn fraction_to_boundary_primal(
+    layout: &Layout,
+    it: &Iterate,
+    dir: &Iterate,
+    tau: f64,
+) -> f64 {
     let mut alpha = 1.0f64;
     for &j in &layout.x_lower {
         let d = dir.x[j];
@@ -1074,7 +1113,12 @@ pub(crate) fn fraction_to_boundary_primal(layout: &Layout, it: &Iterate, dir: &I
 /// Largest α ∈ (0, 1] keeping every bound multiplier above (1 − τ) times its value.
 pub(crate) fn fraction_to_boundary_dual(it: &Iterate, dir: &Iterate, tau: f64) -> f64 {
     let mut alpha = 1.0f64;
-    for (z, dz) in [(&it.zl, &dir.zl), (&it.zu, &dir.zu), (&it.vl, &dir.vl), (&it.vu, &dir.vu)] {
+    for (z, dz) in [
+        (&it.zl, &dir.zl),
+        (&it.zu, &dir.zu),
+        (&it.vl, &dir.vl),
+        (&it.vu, &dir.vu),
+    ] {
         for (&v, &d) in z.iter().zip(dz.iter()) {
             if d < 0.0 {
                 alpha = alpha.min(-tau * v / d);
@@ -1085,7 +1129,9 @@ pub(crate) fn fraction_to_boundary_dual(it: &Iterate, dir: &Iterate, tau: f64) -
 }
 
 fn is_tiny(d: &[f64], x: &[f64]) -> bool {
-    d.iter().zip(x).all(|(d, x)| d.abs() <= TINY_STEP * (1.0 + x.abs()))
+    d.iter()
+        .zip(x)
+        .all(|(d, x)| d.abs() <= TINY_STEP * (1.0 + x.abs()))
 }
 
 fn residual_l1(c: &[f64]) -> f64 {

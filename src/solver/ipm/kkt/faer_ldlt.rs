@@ -9,11 +9,11 @@
 //! threshold are reported as zero eigenvalues.
 
 use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
+use faer::sparse::linalg::SupernodalThreshold;
 use faer::sparse::linalg::cholesky::{
     CholeskySymbolicParams, LdltRef, SymbolicCholesky, SymbolicCholeskyRaw, SymmetricOrdering,
     factorize_symbolic_cholesky, supernodal::SupernodalLdltRef,
 };
-use faer::sparse::linalg::SupernodalThreshold;
 use faer::sparse::{SparseColMatRef, SymbolicSparseColMat};
 use faer::{Conj, MatMut, Par, Side};
 
@@ -275,12 +275,17 @@ impl KktSolver for FaerLdlt {
         self.solve_factored(&mut solution);
         let mut ratio = f64::INFINITY;
         for _ in 0..=MAX_REFINEMENT_STEPS {
-            self.pattern.mul_vec(&self.values, &solution, &mut self.residual);
+            self.pattern
+                .mul_vec(&self.values, &solution, &mut self.residual);
             for (r, b) in self.residual.iter_mut().zip(&self.rhs) {
                 *r = b - *r;
             }
             let denom = b_norm + self.max_abs * inf_norm(&solution);
-            let new_ratio = if denom > 0.0 { inf_norm(&self.residual) / denom } else { 0.0 };
+            let new_ratio = if denom > 0.0 {
+                inf_norm(&self.residual) / denom
+            } else {
+                0.0
+            };
             if !new_ratio.is_finite() {
                 ratio = new_ratio;
                 break;

@@ -21,7 +21,7 @@
 pub mod faer_ldlt;
 pub mod pattern;
 
-pub use faer_ldlt::{FaerLdlt, FactorizationKind};
+pub use faer_ldlt::{FactorizationKind, FaerLdlt};
 pub use pattern::KktPattern;
 
 use thiserror::Error;

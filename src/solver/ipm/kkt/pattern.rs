@@ -28,7 +28,11 @@ impl KktPattern {
     /// Never for valid input; entries with an index `≥ dim` are the caller's bug and are
     /// rejected with a panic in debug builds only, so callers validate first (the solver
     /// does, see [`crate::solver::ipm::IpmError`]).
-    pub fn from_entries(dim: usize, entries: &[(usize, usize)], dual: Vec<bool>) -> (Self, Vec<usize>) {
+    pub fn from_entries(
+        dim: usize,
+        entries: &[(usize, usize)],
+        dual: Vec<bool>,
+    ) -> (Self, Vec<usize>) {
         debug_assert_eq!(dual.len(), dim);
         let mut counts = vec![1usize; dim];
         for &(r, c) in entries {
@@ -127,9 +131,8 @@ impl KktPattern {
         for j in 0..self.dim {
             let vj = v[j];
             let mut acc = 0.0;
-            for k in self.col_ptr[j]..self.col_ptr[j + 1] {
-                let i = self.row_idx[k];
-                let a = values[k];
+            let range = self.col_ptr[j]..self.col_ptr[j + 1];
+            for (&i, &a) in self.row_idx[range.clone()].iter().zip(&values[range]) {
                 if i == j {
                     acc += a * vj;
                 } else {
