@@ -105,7 +105,8 @@ fn counted_inertia_matches_dense_eigenvalues_and_solves_are_accurate() {
             continue; // numerically singular: no reliable reference inertia
         }
         let dual = (0..n + m).map(|k| k >= n).collect();
-        let (pattern, slots) = KktPattern::from_entries(n + m, &entries, dual);
+        let (pattern, slots) =
+            KktPattern::from_entries(n + m, &entries, dual).expect("valid entries");
         let mut values = vec![0.0; pattern.nnz()];
         for (s, v) in slots.iter().zip(&raw) {
             values[*s] += v;
@@ -149,7 +150,8 @@ fn inertia_of_dense_kkt_matrices_supernodal_factorization() {
             continue;
         }
         let dual = (0..n + m).map(|k| k >= n).collect();
-        let (pattern, slots) = KktPattern::from_entries(n + m, &entries, dual);
+        let (pattern, slots) =
+            KktPattern::from_entries(n + m, &entries, dual).expect("valid entries");
         let mut values = vec![0.0; pattern.nnz()];
         for (s, v) in slots.iter().zip(&raw) {
             values[*s] += v;
@@ -184,7 +186,8 @@ fn inertia_of_dense_kkt_matrices_supernodal_factorization() {
 fn zero_pivot_is_reported_as_zero_inertia() {
     // [[0, 0], [0, 1]] with no dual rows: an exactly singular primal block.
     let entries = [(0, 0), (1, 1), (1, 0)];
-    let (pattern, slots) = KktPattern::from_entries(2, &entries, vec![false, false]);
+    let (pattern, slots) =
+        KktPattern::from_entries(2, &entries, vec![false, false]).expect("valid entries");
     let mut values = vec![0.0; pattern.nnz()];
     values[slots[1]] = 1.0;
     let mut solver = FaerLdlt::new(&pattern).expect("analysis");
@@ -196,7 +199,10 @@ fn zero_pivot_is_reported_as_zero_inertia() {
 
 #[test]
 fn wrong_lengths_are_errors_not_panics() {
-    let (pattern, _) = KktPattern::from_entries(2, &[(0, 0), (1, 1)], vec![false, true]);
+    let (pattern, _) =
+        KktPattern::from_entries(2, &[(0, 0), (1, 1)], vec![false, true]).expect("valid entries");
+    assert!(KktPattern::from_entries(2, &[(0, 2)], vec![false, true]).is_err());
+    assert!(KktPattern::from_entries(2, &[(0, 1)], vec![false]).is_err());
     let mut solver = FaerLdlt::new(&pattern).expect("analysis");
     assert!(solver.factor(&[1.0]).is_err());
     assert!(solver.factor(&[1.0, -1.0]).is_ok());

@@ -610,3 +610,128 @@ fn log_rows_are_formatted_as_ipopt_prints_them() {
         "  12r 1.7410406e+01 8.38e-01 2.05e+01  -0.3 7.97e-01  -4.0 3.19e-01 1.00e+00f  1"
     );
 }
+
+/// min √(1 + (x − 2)²) with the objective undefined (an evaluation error) for x > 4.
+/// Newton's step from x = 0.5 overshoots to ≈ 5.4, into the undefined region.
+struct PseudoHuber {
+    x0: f64,
+}
+
+impl Nlp for PseudoHuber {
+    fn num_variables(&self) -> usize {
+        1
+    }
+    fn num_constraints(&self) -> usize {
+        0
+    }
+    fn variable_bounds(&self, l: &mut [f64], u: &mut [f64]) {
+        l[0] = f64::NEG_INFINITY;
+        u[0] = f64::INFINITY;
+    }
+    fn constraint_bounds(&self, _: &mut [f64], _: &mut [f64]) {}
+    fn initial_point(&self, x: &mut [f64]) {
+        x[0] = self.x0;
+    }
+    fn objective(&self, x: &[f64]) -> Result<f64, EvalError> {
+        if x[0] > 4.0 {
+            return Err(EvalError(format!("undefined at x = {}", x[0])));
+        }
+        Ok((1.0 + (x[0] - 2.0).powi(2)).sqrt())
+    }
+    fn gradient(&self, x: &[f64], g: &mut [f64]) -> Result<(), EvalError> {
+        let d = x[0] - 2.0;
+        g[0] = d / (1.0 + d * d).sqrt();
+        Ok(())
+    }
+    fn constraints(&self, _: &[f64], _: &mut [f64]) -> Result<(), EvalError> {
+        Ok(())
+    }
+    fn jacobian_structure(&self) -> SparsityPattern {
+        SparsityPattern::default()
+    }
+    fn jacobian_values(&self, _: &[f64], _: &mut [f64]) -> Result<(), EvalError> {
+        Ok(())
+    }
+    fn hessian_structure(&self) -> SparsityPattern {
+        pattern(&[(0, 0)])
+    }
+    fn hessian_values(&self, x: &[f64], s: f64, _: &[f64], v: &mut [f64]) -> Result<(), EvalError> {
+        let d = x[0] - 2.0;
+        v[0] = s / (1.0 + d * d).powf(1.5);
+        Ok(())
+    }
+}
+
+#[test]
+fn evaluation_errors_at_trial_points_shorten_the_step() {
+    let p = PseudoHuber { x0: 0.5 };
+    let (r, log) = solve_logged(&p, IpmOptions::default());
+    assert_eq!(r.status, SolveStatus::Converged);
+    assert!((r.x[0] - 2.0).abs() < 1e-6, "{:?}", r.x);
+    // The first full step lands in the undefined region: it must have been cut back.
+    assert!(log[1].alpha_pr < 1.0 && log[1].ls > 1, "{}", log[1]);
+}
+
+#[test]
+fn evaluation_error_at_the_start_is_a_numerical_failure() {
+    let p = PseudoHuber { x0: 5.0 };
+    let (r, _) = solve_logged(&p, IpmOptions::default());
+    assert_eq!(r.status, SolveStatus::NumericalFailure);
+    assert_eq!(r.x, vec![5.0]);
+    assert!(r.objective.is_nan() && r.dual_infeasibility.is_nan());
+}
+
+#[test]
+fn fixed_variables_and_free_rows() {
+    // min (x0 − 1)² + (x1 − 2)² + x2·x0  s.t.  x0 + x1 ≤ 2, −∞ ≤ x0·x1 ≤ ∞ (free),
+    // x2 fixed at 3. Optimum x = (−0.5, 2, 3) with the inequality inactive; the fixed
+    // variable's multiplier is z_L − z_U = ∂f/∂x2 = x0 = −0.5.
+    let p = Problem {
+        n: 3,
+        m: 2,
+        x_l: vec![f64::NEG_INFINITY, f64::NEG_INFINITY, 3.0],
+        x_u: vec![f64::INFINITY, f64::INFINITY, 3.0],
+        g_l: vec![f64::NEG_INFINITY, f64::NEG_INFINITY],
+        g_u: vec![2.0, f64::INFINITY],
+        x0: vec![0.0, 0.0, 0.0],
+        f: Box::new(|x| (x[0] - 1.0).powi(2) + (x[1] - 2.0).powi(2) + x[2] * x[0]),
+        grad: Box::new(|x, g| {
+            g[0] = 2.0 * (x[0] - 1.0) + x[2];
+            g[1] = 2.0 * (x[1] - 2.0);
+            g[2] = x[0];
+        }),
+        g: Box::new(|x, g| {
+            g[0] = x[0] + x[1];
+            g[1] = x[0] * x[1];
+        }),
+        jac: pattern(&[(0, 0), (0, 1), (1, 0), (1, 1)]),
+        jac_v: Box::new(|x, v| {
+            v[0] = 1.0;
+            v[1] = 1.0;
+            v[2] = x[1];
+            v[3] = x[0];
+        }),
+        hess: pattern(&[(0, 0), (1, 1), (2, 0), (1, 0)]),
+        hess_v: Box::new(|_, s, y, v| {
+            v[0] = 2.0 * s;
+            v[1] = 2.0 * s;
+            v[2] = s;
+            v[3] = y[1];
+        }),
+    };
+    let (r, _) = solve_logged(&p, IpmOptions::default());
+    assert_eq!(r.status, SolveStatus::Converged);
+    let expect = [-0.5, 2.0, 3.0];
+    for j in 0..3 {
+        assert!((r.x[j] - expect[j]).abs() < 1e-6, "{:?}", r.x);
+    }
+    assert_eq!(r.x[2], 3.0, "a fixed variable stays exactly at its value");
+    assert!(
+        (r.z_upper[2] - 0.5).abs() < 1e-6 && r.z_lower[2] == 0.0,
+        "{:?} {:?}",
+        r.z_lower,
+        r.z_upper
+    );
+    assert_eq!(r.y[1], 0.0, "a free row has no multiplier");
+    assert!(r.y[0].abs() < 1e-6, "the inequality is inactive");
+}

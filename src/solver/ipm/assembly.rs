@@ -1,7 +1,7 @@
 //! Assembly of the reduced KKT matrix from the problem's Hessian and Jacobian triplets
 //! through a scatter map computed once.
 
-use super::kkt::KktPattern;
+use super::kkt::{KktError, KktPattern};
 use super::problem::{Layout, RowKind};
 
 /// The KKT structure of one problem and the scatter maps into its value slots.
@@ -22,7 +22,10 @@ pub(crate) struct KktAssembly {
 
 impl KktAssembly {
     /// Builds the structure for `layout` (allocates; called once per problem structure).
-    pub fn new(layout: &Layout) -> Self {
+    ///
+    /// # Errors
+    /// Only if the layout's structures were not validated (a bug).
+    pub fn new(layout: &Layout) -> Result<Self, KktError> {
         let (n, m) = (layout.n, layout.m);
         let mut entries = Vec::with_capacity(layout.hess.len() + layout.jac.len());
         let mut hess_keep = Vec::with_capacity(layout.hess.len());
@@ -42,7 +45,7 @@ impl KktAssembly {
             }
         }
         let dual = (0..n + m).map(|k| k >= n).collect();
-        let (pattern, slots) = KktPattern::from_entries(n + m, &entries, dual);
+        let (pattern, slots) = KktPattern::from_entries(n + m, &entries, dual)?;
         let dummy = pattern.nnz();
         let mut it = slots.into_iter();
         let mut map = |keep: &Vec<bool>| -> Vec<usize> {
@@ -52,13 +55,13 @@ impl KktAssembly {
         };
         let hess_slot = map(&hess_keep);
         let jac_slot = map(&jac_keep);
-        Self {
+        Ok(Self {
             base: vec![0.0; dummy + 1],
             values: vec![0.0; dummy + 1],
             pattern,
             hess_slot,
             jac_slot,
-        }
+        })
     }
 
     /// Scatters the Hessian (`None`: zero Hessian) and Jacobian values into the base.

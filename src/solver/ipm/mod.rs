@@ -2,7 +2,7 @@
 //! Biegler 2006, "On the implementation of an interior-point filter line-search algorithm
 //! for large-scale nonlinear programming").
 //!
-//! It solves any [`Nlp`](crate::solver::Nlp)
+//! It solves any [`Nlp`]
 //!
 //! ```text
 //!     minimize f(x)   subject to   g_L ≤ g(x) ≤ g_U,   x_L ≤ x ≤ x_U

@@ -336,6 +336,7 @@ impl<K: KktSolver> IpmSolver<K> {
             Ok(())
         })();
         if ok.is_err() {
+            ws.evaluated = false;
             return Err(Outcome::NumericalFailure);
         }
         Ok(())

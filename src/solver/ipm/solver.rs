@@ -119,6 +119,8 @@ pub(crate) struct Workspace {
     pub diag_c: Vec<f64>,
     pub rhs: Vec<f64>,
     pub filter: Filter,
+    /// Whether f, ∇f, g, J and the residuals belong to the current x.
+    pub evaluated: bool,
 }
 
 impl Workspace {
@@ -151,6 +153,7 @@ impl Workspace {
             diag_c: vec![0.0; m],
             rhs: vec![0.0; n + m],
             filter: Filter::with_capacity(2 * max_iter.min(100_000) + 8),
+            evaluated: false,
         }
     }
 }
@@ -193,7 +196,7 @@ impl<K: KktSolver> IpmSolver<K> {
     pub fn new(nlp: &dyn Nlp, options: IpmOptions) -> Result<Self, IpmError> {
         options.validate()?;
         let layout = Layout::new(nlp)?;
-        let asm = KktAssembly::new(&layout);
+        let asm = KktAssembly::new(&layout)?;
         let linear = K::new(&asm.pattern)?;
         let ws = Workspace::new(&layout, options.max_iter);
         let resto_buf = RestorationBuffers::new(&layout);
@@ -300,16 +303,25 @@ impl<K: KktSolver> IpmSolver<K> {
                 *yi = 0.0;
             }
         }
-        let dual = inf_norm(&ws.lag_x);
+        // Residuals that could not be evaluated at the final x are reported as NaN.
+        let (objective, violation, dual) = if ws.evaluated {
+            (
+                ws.f,
+                bound_violation(layout, &ws.it.x, &ws.g),
+                inf_norm(&ws.lag_x),
+            )
+        } else {
+            (f64::NAN, f64::NAN, f64::NAN)
+        };
         SolveResult {
             status,
             x: ws.it.x.clone(),
             y,
             z_lower,
             z_upper,
-            objective: ws.f,
+            objective,
             iterations,
-            max_constraint_violation: bound_violation(layout, &ws.it.x, &ws.g),
+            max_constraint_violation: violation,
             dual_infeasibility: dual,
             solve_seconds: seconds,
         }
@@ -326,9 +338,11 @@ impl<K: KktSolver> IpmSolver<K> {
         iter_offset: usize,
     ) -> (Outcome, usize) {
         let opts = self.options.clone();
+        self.ws.evaluated = false;
         if self.initialize(nlp, warm).is_err() {
             return (Outcome::NumericalFailure, 0);
         }
+        self.ws.evaluated = true;
         let theta0 = self.update_residuals().theta;
         let mut st = State {
             mu: opts.mu_init,
@@ -354,13 +368,6 @@ impl<K: KktSolver> IpmSolver<K> {
             ls: 0,
         };
         loop {
-            if nlp
-                .hessian_values(&self.ws.it.x, 1.0, &self.ws.it.y, &mut self.ws.hess)
-                .is_err()
-                || !all_finite(&self.ws.hess)
-            {
-                return (Outcome::NumericalFailure, st.iter);
-            }
             let err = self.update_residuals();
             rec.iter = iter_offset + st.iter;
             rec.objective = self.ws.f;
@@ -378,6 +385,13 @@ impl<K: KktSolver> IpmSolver<K> {
             }
             if st.iter >= opts.max_iter {
                 return (Outcome::MaxIterations, st.iter);
+            }
+            if nlp
+                .hessian_values(&self.ws.it.x, 1.0, &self.ws.it.y, &mut self.ws.hess)
+                .is_err()
+                || !all_finite(&self.ws.hess)
+            {
+                return (Outcome::NumericalFailure, st.iter);
             }
             // Barrier parameter update (monotone Fiacco–McCormick).
             match opts.mu_strategy {
@@ -432,6 +446,7 @@ impl<K: KktSolver> IpmSolver<K> {
                         self.ws.filter.add(t, p);
                     }
                     if self.accept_trial(nlp, st.mu).is_err() {
+                        self.ws.evaluated = false;
                         return (Outcome::NumericalFailure, st.iter);
                     }
                 }

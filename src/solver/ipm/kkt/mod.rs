@@ -48,6 +48,18 @@ pub enum KktError {
     /// Workspace could not be allocated.
     #[error("could not allocate the KKT workspace: {0}")]
     OutOfMemory(String),
+    /// A coordinate entry lies outside the matrix.
+    #[error("entry {index} at ({row}, {col}) lies outside the {dim} × {dim} matrix")]
+    EntryOutOfRange {
+        /// Index of the entry.
+        index: usize,
+        /// Its row.
+        row: usize,
+        /// Its column.
+        col: usize,
+        /// The matrix dimension.
+        dim: usize,
+    },
     /// `solve` was called without a successful `factor`.
     #[error("the KKT matrix has no valid factorization (singular or not factored)")]
     NotFactored,

@@ -1,6 +1,8 @@
 //! The fixed sparsity structure of a symmetric KKT matrix in upper-triangular compressed
 //! sparse column (CSC) form, and the scatter map from coordinate entries to value slots.
 
+use super::KktError;
+
 /// Upper-triangular CSC structure of a symmetric matrix with every diagonal entry present,
 /// plus which rows belong to the dual (constraint) block.
 ///
@@ -24,16 +26,33 @@ impl KktPattern {
     ///
     /// Returns the pattern and, for every entry, its value slot.
     ///
-    /// # Panics
-    /// Never for valid input; entries with an index `≥ dim` are the caller's bug and are
-    /// rejected with a panic in debug builds only, so callers validate first (the solver
-    /// does, see [`crate::solver::ipm::IpmError`]).
+    /// # Errors
+    /// [`KktError::Dimension`] if `dual` does not have `dim` entries,
+    /// [`KktError::EntryOutOfRange`] if an entry has an index `≥ dim`.
     pub fn from_entries(
         dim: usize,
         entries: &[(usize, usize)],
         dual: Vec<bool>,
-    ) -> (Self, Vec<usize>) {
-        debug_assert_eq!(dual.len(), dim);
+    ) -> Result<(Self, Vec<usize>), KktError> {
+        if dual.len() != dim {
+            return Err(KktError::Dimension {
+                what: "dual row flags",
+                got: dual.len(),
+                expected: dim,
+            });
+        }
+        if let Some((index, &(row, col))) = entries
+            .iter()
+            .enumerate()
+            .find(|(_, (r, c))| *r >= dim || *c >= dim)
+        {
+            return Err(KktError::EntryOutOfRange {
+                index,
+                row,
+                col,
+                dim,
+            });
+        }
         let mut counts = vec![1usize; dim];
         for &(r, c) in entries {
             let (_, j) = upper(r, c);
@@ -83,7 +102,7 @@ impl KktPattern {
                 find(i, j)
             })
             .collect();
-        (
+        Ok((
             Self {
                 dim,
                 col_ptr,
@@ -92,7 +111,7 @@ impl KktPattern {
                 dual,
             },
             slots,
-        )
+        ))
     }
 
     /// Matrix dimension (rows = columns).
