@@ -6,7 +6,10 @@
 //! zero, and iterative refinement against the unregularized matrix removes its effect
 //! from the solution. The inertia is counted from the signs of `D`, which is exact by
 //! Sylvester's law whenever the factorization exists; primal pivots below a relative
-//! threshold are reported as zero eigenvalues.
+//! threshold, and pivots of rows without any entry, are reported as zero eigenvalues.
+//! A tiny static regularization `+δ_p` on the primal diagonal likewise keeps a variable
+//! without curvature or bounds (a contact force, say) from giving an exact zero pivot when
+//! the ordering eliminates it before its constraints.
 
 use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
 use faer::sparse::linalg::SupernodalThreshold;
@@ -21,6 +24,10 @@ use super::{Inertia, KktError, KktPattern, KktSolver};
 
 /// Static regularization subtracted from the diagonal of the dual block before factoring.
 const STATIC_DUAL_REGULARIZATION: f64 = 1e-10;
+/// Static regularization added to the diagonal of the primal block before factoring, so
+/// that a variable with a structurally zero diagonal (no curvature, no bound) that the
+/// ordering eliminates before its constraints does not give an exact zero pivot.
+const STATIC_PRIMAL_REGULARIZATION: f64 = 1e-9;
 /// A primal pivot with `|d| ≤ ZERO_PIVOT_RELATIVE · max_j |K_kj|` (the largest entry of
 /// its own row of the matrix) counts as zero.
 const ZERO_PIVOT_RELATIVE: f64 = 1e-14;
@@ -115,8 +122,11 @@ impl FaerLdlt {
                 Some(p) => p.arrays().0[k],
                 None => k,
             };
-            let threshold = ZERO_PIVOT_RELATIVE * self.row_max[original];
-            if !d.is_finite() || (!dual[original] && d.abs() <= threshold) {
+            let row_max = self.row_max[original];
+            // A row without any entry is singular whatever its regularized pivot says.
+            let tiny = row_max == 0.0
+                || (!dual[original] && d.abs() <= ZERO_PIVOT_RELATIVE * row_max);
+            if !d.is_finite() || tiny {
                 inertia.zero += 1;
             } else if d > 0.0 {
                 inertia.positive += 1;
@@ -225,6 +235,8 @@ impl KktSolver for FaerLdlt {
         for (i, &slot) in self.pattern.diag_slots().iter().enumerate() {
             if self.pattern.dual_rows()[i] {
                 self.regularized[slot] -= STATIC_DUAL_REGULARIZATION;
+            } else {
+                self.regularized[slot] += STATIC_PRIMAL_REGULARIZATION;
             }
         }
         let matrix = SparseColMatRef::new(self.structure.as_ref(), &self.regularized);
