@@ -20,21 +20,8 @@ use faer::sparse::linalg::cholesky::{
 use faer::sparse::{SparseColMatRef, SymbolicSparseColMat};
 use faer::{Conj, MatMut, Par, Side};
 
+use super::refine::{Refinement, count_pivot, row_max, static_regularization};
 use super::{Inertia, KktError, KktPattern, KktSolver};
-
-/// Static regularization subtracted from the diagonal of the dual block before factoring.
-const STATIC_DUAL_REGULARIZATION: f64 = 1e-10;
-/// Static regularization added to the diagonal of the primal block before factoring, so
-/// that a variable with a structurally zero diagonal (no curvature, no bound) that the
-/// ordering eliminates before its constraints does not give an exact zero pivot.
-const STATIC_PRIMAL_REGULARIZATION: f64 = 1e-9;
-/// A primal pivot with `|d| ≤ ZERO_PIVOT_RELATIVE · max_j |K_kj|` (the largest entry of
-/// its own row of the matrix) counts as zero.
-const ZERO_PIVOT_RELATIVE: f64 = 1e-14;
-/// Maximum number of iterative-refinement steps per solve.
-const MAX_REFINEMENT_STEPS: usize = 10;
-/// Refinement stops once the relative residual is below this.
-const REFINEMENT_TOLERANCE: f64 = 1e-15;
 
 /// Which of faer's two numeric factorizations to use.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -59,12 +46,23 @@ pub struct FaerLdlt {
     l_values: Vec<f64>,
     mem: MemBuffer,
     diag: Vec<f64>,
-    residual: Vec<f64>,
-    work: Vec<f64>,
-    rhs: Vec<f64>,
+    refinement: Refinement,
     max_abs: f64,
     row_max: Vec<f64>,
     factored: bool,
+}
+
+/// One solve with the factorization (no refinement).
+fn backsolve(symbolic: &SymbolicCholesky<usize>, l_values: &[f64], mem: &mut MemBuffer, v: &mut [f64]) {
+    let ldlt = LdltRef::new(symbolic, l_values);
+    let stack = MemStack::new(mem);
+    let n = v.len();
+    ldlt.solve_in_place_with_conj(
+        Conj::No,
+        MatMut::from_column_major_slice_mut(v, n, 1),
+        Par::Seq,
+        stack,
+    );
 }
 
 impl std::fmt::Debug for FaerLdlt {
@@ -80,6 +78,11 @@ impl std::fmt::Debug for FaerLdlt {
 }
 
 impl FaerLdlt {
+    /// Number of stored values of the factor L (a measure of fill-in).
+    pub fn factor_len(&self) -> usize {
+        self.l_values.len()
+    }
+
     /// Whether faer chose its supernodal (blocked) factorization for this structure
     /// rather than the simplicial one.
     pub fn is_supernodal(&self) -> bool {
@@ -122,34 +125,11 @@ impl FaerLdlt {
                 Some(p) => p.arrays().0[k],
                 None => k,
             };
-            let row_max = self.row_max[original];
-            // A row without any entry is singular whatever its regularized pivot says.
-            let tiny = row_max == 0.0
-                || (!dual[original] && d.abs() <= ZERO_PIVOT_RELATIVE * row_max);
-            if !d.is_finite() || tiny {
-                inertia.zero += 1;
-            } else if d > 0.0 {
-                inertia.positive += 1;
-            } else if d < 0.0 {
-                inertia.negative += 1;
-            } else {
-                inertia.zero += 1;
-            }
+            count_pivot(&mut inertia, d, dual[original], self.row_max[original]);
         }
         inertia
     }
 
-    fn solve_factored(&mut self, v: &mut [f64]) {
-        let ldlt = LdltRef::new(&self.symbolic, &self.l_values);
-        let stack = MemStack::new(&mut self.mem);
-        let n = v.len();
-        ldlt.solve_in_place_with_conj(
-            Conj::No,
-            MatMut::from_column_major_slice_mut(v, n, 1),
-            Par::Seq,
-            stack,
-        );
-    }
 }
 
 impl FaerLdlt {
@@ -196,9 +176,7 @@ impl FaerLdlt {
             l_values: vec![0.0; l_len],
             mem,
             diag: vec![0.0; dim],
-            residual: vec![0.0; dim],
-            work: vec![0.0; dim],
-            rhs: vec![0.0; dim],
+            refinement: Refinement::new(dim),
             max_abs: 0.0,
             row_max: vec![0.0; dim],
             factored: false,
@@ -221,23 +199,9 @@ impl KktSolver for FaerLdlt {
         }
         self.values.copy_from_slice(values);
         self.regularized.copy_from_slice(values);
-        self.max_abs = values.iter().fold(0.0f64, |a, v| a.max(v.abs()));
-        self.row_max.fill(0.0);
-        let (ptr, rows) = (self.pattern.col_ptr(), self.pattern.row_idx());
-        for j in 0..self.pattern.dim() {
-            for k in ptr[j]..ptr[j + 1] {
-                let a = values[k].abs();
-                let i = rows[k];
-                self.row_max[i] = self.row_max[i].max(a);
-                self.row_max[j] = self.row_max[j].max(a);
-            }
-        }
+        self.max_abs = row_max(&self.pattern, values, &mut self.row_max);
         for (i, &slot) in self.pattern.diag_slots().iter().enumerate() {
-            if self.pattern.dual_rows()[i] {
-                self.regularized[slot] -= STATIC_DUAL_REGULARIZATION;
-            } else {
-                self.regularized[slot] += STATIC_PRIMAL_REGULARIZATION;
-            }
+            self.regularized[slot] += static_regularization(self.pattern.dual_rows()[i]);
         }
         let matrix = SparseColMatRef::new(self.structure.as_ref(), &self.regularized);
         let stack = MemStack::new(&mut self.mem);
@@ -280,46 +244,15 @@ impl KktSolver for FaerLdlt {
         if !self.factored {
             return Err(KktError::NotFactored);
         }
-        self.rhs.copy_from_slice(rhs);
-        let b_norm = inf_norm(&self.rhs);
-        let mut solution = std::mem::take(&mut self.work);
-        solution.copy_from_slice(rhs);
-        self.solve_factored(&mut solution);
-        let mut ratio = f64::INFINITY;
-        for _ in 0..=MAX_REFINEMENT_STEPS {
-            self.pattern
-                .mul_vec(&self.values, &solution, &mut self.residual);
-            for (r, b) in self.residual.iter_mut().zip(&self.rhs) {
-                *r = b - *r;
-            }
-            let denom = b_norm + self.max_abs * inf_norm(&solution);
-            let new_ratio = if denom > 0.0 {
-                inf_norm(&self.residual) / denom
-            } else {
-                0.0
-            };
-            if !new_ratio.is_finite() {
-                ratio = new_ratio;
-                break;
-            }
-            if new_ratio <= REFINEMENT_TOLERANCE || new_ratio >= 0.9 * ratio {
-                ratio = ratio.min(new_ratio);
-                break;
-            }
-            ratio = new_ratio;
-            let mut correction = std::mem::take(&mut self.residual);
-            self.solve_factored(&mut correction);
-            for (s, c) in solution.iter_mut().zip(&correction) {
-                *s += c;
-            }
-            self.residual = correction;
-        }
-        rhs.copy_from_slice(&solution);
-        self.work = solution;
+        let (symbolic, l_values, mem) = (&self.symbolic, &self.l_values, &mut self.mem);
+        let ratio = self.refinement.solve(
+            &self.pattern,
+            &self.values,
+            self.max_abs,
+            rhs,
+            &mut |v| backsolve(symbolic, l_values, mem, v),
+        );
         Ok(ratio)
     }
 }
 
-fn inf_norm(v: &[f64]) -> f64 {
-    v.iter().fold(0.0f64, |a, x| a.max(x.abs()))
-}

@@ -20,6 +20,7 @@
 
 pub mod faer_ldlt;
 pub mod pattern;
+mod refine;
 
 pub use faer_ldlt::{FactorizationKind, FaerLdlt};
 pub use pattern::KktPattern;

@@ -1,0 +1,126 @@
+//! What every direct KKT solver here shares: the static regularization, the inertia count
+//! from the pivots, and iterative refinement against the unregularized matrix.
+
+use super::{Inertia, KktPattern};
+
+/// Static regularization subtracted from the diagonal of the dual block before factoring.
+pub(crate) const STATIC_DUAL_REGULARIZATION: f64 = 1e-10;
+/// Static regularization added to the diagonal of the primal block before factoring, so
+/// that a variable with a structurally zero diagonal (no curvature, no bound) that the
+/// ordering eliminates before its constraints does not give an exact zero pivot.
+pub(crate) const STATIC_PRIMAL_REGULARIZATION: f64 = 1e-9;
+/// A primal pivot with `|d| ≤ ZERO_PIVOT_RELATIVE · max_j |K_kj|` (the largest entry of
+/// its own row of the matrix) counts as zero.
+const ZERO_PIVOT_RELATIVE: f64 = 1e-14;
+/// Maximum number of iterative-refinement steps per solve.
+const MAX_REFINEMENT_STEPS: usize = 10;
+/// Refinement stops once the relative residual is below this.
+const REFINEMENT_TOLERANCE: f64 = 1e-15;
+
+/// The static regularization of row `i` (`+δ_p` primal, `−δ_d` dual).
+pub(crate) fn static_regularization(dual: bool) -> f64 {
+    if dual {
+        -STATIC_DUAL_REGULARIZATION
+    } else {
+        STATIC_PRIMAL_REGULARIZATION
+    }
+}
+
+/// The largest absolute entry of every row (both triangles) into `row_max`; returns the
+/// largest entry overall.
+pub(crate) fn row_max(pattern: &KktPattern, values: &[f64], row_max: &mut [f64]) -> f64 {
+    row_max.fill(0.0);
+    let (ptr, rows) = (pattern.col_ptr(), pattern.row_idx());
+    let mut all = 0.0f64;
+    for j in 0..pattern.dim() {
+        for (&i, &v) in rows[ptr[j]..ptr[j + 1]].iter().zip(&values[ptr[j]..ptr[j + 1]]) {
+            let a = v.abs();
+            row_max[i] = row_max[i].max(a);
+            row_max[j] = row_max[j].max(a);
+            all = all.max(a);
+        }
+    }
+    all
+}
+
+/// Adds the sign of pivot `d` of original row `row` to `inertia`. A non-finite pivot, a
+/// pivot of a row without entries and a primal pivot below the relative threshold count
+/// as zero.
+pub(crate) fn count_pivot(inertia: &mut Inertia, d: f64, dual: bool, row_max: f64) {
+    let tiny = row_max == 0.0 || (!dual && d.abs() <= ZERO_PIVOT_RELATIVE * row_max);
+    if !d.is_finite() || tiny || d == 0.0 {
+        inertia.zero += 1;
+    } else if d > 0.0 {
+        inertia.positive += 1;
+    } else {
+        inertia.negative += 1;
+    }
+}
+
+/// Work vectors of iterative refinement, allocated once.
+#[derive(Debug, Clone)]
+pub(crate) struct Refinement {
+    rhs: Vec<f64>,
+    residual: Vec<f64>,
+    solution: Vec<f64>,
+}
+
+impl Refinement {
+    pub fn new(dim: usize) -> Self {
+        Self {
+            rhs: vec![0.0; dim],
+            residual: vec![0.0; dim],
+            solution: vec![0.0; dim],
+        }
+    }
+
+    /// Solves `K v = rhs` in place: one `backsolve` with the (regularized) factorization,
+    /// then refinement steps against `K` (given by `pattern` and `values`) while the
+    /// relative residual decreases. Returns the final relative residual
+    /// `‖rhs − K v‖∞ / (‖rhs‖∞ + max_abs ‖v‖∞)`.
+    pub fn solve(
+        &mut self,
+        pattern: &KktPattern,
+        values: &[f64],
+        max_abs: f64,
+        rhs: &mut [f64],
+        backsolve: &mut dyn FnMut(&mut [f64]),
+    ) -> f64 {
+        self.rhs.copy_from_slice(rhs);
+        let b_norm = inf_norm(&self.rhs);
+        self.solution.copy_from_slice(rhs);
+        backsolve(&mut self.solution);
+        let mut ratio = f64::INFINITY;
+        for _ in 0..=MAX_REFINEMENT_STEPS {
+            pattern.mul_vec(values, &self.solution, &mut self.residual);
+            for (r, b) in self.residual.iter_mut().zip(&self.rhs) {
+                *r = b - *r;
+            }
+            let denom = b_norm + max_abs * inf_norm(&self.solution);
+            let new_ratio = if denom > 0.0 {
+                inf_norm(&self.residual) / denom
+            } else {
+                0.0
+            };
+            if !new_ratio.is_finite() {
+                ratio = new_ratio;
+                break;
+            }
+            if new_ratio <= REFINEMENT_TOLERANCE || new_ratio >= 0.9 * ratio {
+                ratio = ratio.min(new_ratio);
+                break;
+            }
+            ratio = new_ratio;
+            backsolve(&mut self.residual);
+            for (s, c) in self.solution.iter_mut().zip(&self.residual) {
+                *s += c;
+            }
+        }
+        rhs.copy_from_slice(&self.solution);
+        ratio
+    }
+}
+
+pub(crate) fn inf_norm(v: &[f64]) -> f64 {
+    v.iter().fold(0.0f64, |a, x| a.max(x.abs()))
+}
