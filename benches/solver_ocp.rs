@@ -1,7 +1,8 @@
 //! Benchmark of the native interior-point solver on the stage-structured pendulum
 //! swing-up (tests/solver_common/pendulum.rs) at 100, 400 and 1,600 knots: time per
 //! converged solve from the cold start, and time per interior-point iteration. Both
-//! should grow linearly with the number of knots (the KKT matrix is block-banded).
+//! should grow linearly with the number of knots (the KKT matrix is block-banded). Also
+//! one KKT factorization with each KKT solver.
 //!
 //! `cargo bench --bench solver_ocp`
 
@@ -13,7 +14,7 @@ use std::time::{Duration, Instant};
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use hopper::solver::SolveStatus;
-use hopper::solver::ipm::kkt::{FactorizationKind, FaerLdlt, KktSolver};
+use hopper::solver::ipm::kkt::{FactorizationKind, FaerLdlt, KktSolver, SparseLdl};
 use hopper::solver::ipm::{IpmOptions, IpmSolver};
 use pendulum::Pendulum;
 
@@ -68,13 +69,13 @@ fn bench_iteration(c: &mut Criterion) {
 }
 
 fn bench_factorization(c: &mut Criterion) {
-    // One numeric LDLᵀ factorization of the KKT matrix at the solution, simplicial vs
-    // supernodal, to decide which faer path the banded structure wants.
+    // One numeric LDLᵀ factorization of a KKT matrix of the problem's structure: the
+    // default SparseLdl against faer's simplicial and supernodal factorizations.
     let mut group = c.benchmark_group("pendulum_kkt_factor");
     group.sample_size(30);
     for knots in KNOTS {
         let p = problem(knots);
-        let solver: IpmSolver<FaerLdlt> = IpmSolver::new(&p, IpmOptions::default()).expect("valid");
+        let solver: IpmSolver = IpmSolver::new(&p, IpmOptions::default()).expect("valid");
         let pattern = solver.kkt_pattern().clone();
         // A quasi-definite matrix of this structure: unit primal diagonal, small
         // off-diagonal entries, −1e-8 on the dual diagonal.
@@ -82,10 +83,14 @@ fn bench_factorization(c: &mut Criterion) {
         for (i, &slot) in pattern.diag_slots().iter().enumerate() {
             values[slot] = if pattern.dual_rows()[i] { -1e-8 } else { 1.0 };
         }
+        let mut sparse = SparseLdl::new(&pattern).expect("analysis");
+        group.bench_with_input(BenchmarkId::new("SparseLdl", knots), &values, |b, v| {
+            b.iter(|| black_box(sparse.factor(v).expect("length")))
+        });
         for kind in [FactorizationKind::Simplicial, FactorizationKind::Supernodal] {
             let mut ldlt = FaerLdlt::with_kind(&pattern, kind).expect("analysis");
             group.bench_with_input(
-                BenchmarkId::new(format!("{kind:?}"), knots),
+                BenchmarkId::new(format!("Faer{kind:?}"), knots),
                 &values,
                 |b, v| b.iter(|| black_box(ldlt.factor(v).expect("length"))),
             );

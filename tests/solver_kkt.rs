@@ -1,7 +1,9 @@
 //! The KKT linear solver: inertia counted from faer's LDLᵀ against a dense eigenvalue
 //! count, and solutions against the dense matrix.
 
-use hopper::solver::ipm::kkt::{FactorizationKind, FaerLdlt, Inertia, KktPattern, KktSolver};
+use hopper::solver::ipm::kkt::{
+    FactorizationKind, FaerLdlt, Inertia, KktPattern, KktSolver, SparseLdl,
+};
 use nalgebra::{DMatrix, DVector, SymmetricEigen};
 
 struct Lcg(u64);
@@ -90,6 +92,28 @@ fn dense_inertia(a: &DMatrix<f64>) -> (Inertia, f64) {
     (inertia, min_abs)
 }
 
+/// Factors with solver `K`, compares the inertia and the solution of `K x = b`.
+fn check<K: KktSolver>(
+    pattern: &KktPattern,
+    values: &[f64],
+    dense: &DMatrix<f64>,
+    b: &DVector<f64>,
+    inertia: Inertia,
+    case: usize,
+) {
+    let mut solver = K::new(pattern).expect("analysis");
+    let counted = solver.factor(values).expect("right length");
+    assert_eq!(counted, inertia, "{solver:?}, case {case}");
+    let mut x = b.as_slice().to_vec();
+    let ratio = solver.solve(&mut x).expect("factored");
+    let residual = dense * DVector::from_column_slice(&x) - b;
+    assert!(
+        residual.amax() <= 1e-9 * (1.0 + b.amax()),
+        "case {case}: residual {} (reported ratio {ratio:e})",
+        residual.amax()
+    );
+}
+
 #[test]
 fn counted_inertia_matches_dense_eigenvalues_and_solves_are_accurate() {
     let mut rng = Lcg(2024);
@@ -111,21 +135,12 @@ fn counted_inertia_matches_dense_eigenvalues_and_solves_are_accurate() {
         for (s, v) in slots.iter().zip(&raw) {
             values[*s] += v;
         }
-        let mut solver = FaerLdlt::new(&pattern).expect("analysis");
-        let counted = solver.factor(&values).expect("right length");
-        assert_eq!(counted, inertia, "case {case}: n = {n}, m = {m}");
         if inertia.positive < n {
             indefinite_h += 1;
         }
         let b = DVector::from_fn(n + m, |_, _| rng.next());
-        let mut x = b.as_slice().to_vec();
-        let ratio = solver.solve(&mut x).expect("factored");
-        let residual = &dense * DVector::from_column_slice(&x) - &b;
-        assert!(
-            residual.amax() <= 1e-9 * (1.0 + b.amax()),
-            "case {case}: residual {} (reported ratio {ratio:e})",
-            residual.amax()
-        );
+        check::<FaerLdlt>(&pattern, &values, &dense, &b, inertia, case);
+        check::<SparseLdl>(&pattern, &values, &dense, &b, inertia, case);
         checked += 1;
     }
     assert!(checked > 200, "only {checked} nonsingular cases");
@@ -165,6 +180,7 @@ fn inertia_of_dense_kkt_matrices_supernodal_factorization() {
             "case {case}"
         );
         let b = DVector::from_fn(n + m, |_, _| rng.next());
+        check::<SparseLdl>(&pattern, &values, &dense, &b, inertia, case);
         let mut x = b.as_slice().to_vec();
         solver.solve(&mut x).expect("factored");
         let residual = &dense * DVector::from_column_slice(&x) - &b;
@@ -195,6 +211,10 @@ fn zero_pivot_is_reported_as_zero_inertia() {
     assert!(inertia.zero >= 1, "{inertia:?}");
     let mut rhs = vec![1.0, 1.0];
     assert!(solver.solve(&mut rhs).is_err());
+    let mut solver = SparseLdl::new(&pattern).expect("analysis");
+    let inertia = solver.factor(&values).expect("right length");
+    assert!(inertia.zero >= 1, "{inertia:?}");
+    assert!(solver.solve(&mut rhs).is_err());
 }
 
 #[test]
@@ -204,6 +224,10 @@ fn wrong_lengths_are_errors_not_panics() {
     assert!(KktPattern::from_entries(2, &[(0, 2)], vec![false, true]).is_err());
     assert!(KktPattern::from_entries(2, &[(0, 1)], vec![false]).is_err());
     let mut solver = FaerLdlt::new(&pattern).expect("analysis");
+    assert!(solver.factor(&[1.0]).is_err());
+    assert!(solver.factor(&[1.0, -1.0]).is_ok());
+    assert!(solver.solve(&mut [1.0]).is_err());
+    let mut solver = SparseLdl::new(&pattern).expect("analysis");
     assert!(solver.factor(&[1.0]).is_err());
     assert!(solver.factor(&[1.0, -1.0]).is_ok());
     assert!(solver.solve(&mut [1.0]).is_err());

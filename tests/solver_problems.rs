@@ -735,3 +735,17 @@ fn fixed_variables_and_free_rows() {
     assert_eq!(r.y[1], 0.0, "a free row has no multiplier");
     assert!(r.y[0].abs() < 1e-6, "the inequality is inactive");
 }
+
+#[test]
+fn hs071_with_the_faer_kkt_solver() {
+    let p = hs071();
+    let mut solver: IpmSolver<hopper::solver::ipm::kkt::FaerLdlt> =
+        IpmSolver::new(&p, IpmOptions::default()).expect("valid");
+    let r = solver.solve(&p, None, None).expect("matching");
+    assert_eq!(r.status, SolveStatus::Converged);
+    assert!(
+        (r.objective - 17.014_017_3).abs() < 1e-6,
+        "f = {}",
+        r.objective
+    );
+}

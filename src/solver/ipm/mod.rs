@@ -20,7 +20,9 @@
 //!
 //! - [`options`]: [`IpmOptions`] (IPOPT's names and defaults) and [`MuStrategy`].
 //! - [`kkt`]: the [`KktSolver`](kkt::KktSolver) trait, the KKT sparsity structure, and
-//!   [`FaerLdlt`](kkt::FaerLdlt), the sparse LDLᵀ on faer with inertia counting.
+//!   two sparse LDLᵀ solvers with inertia counting: [`SparseLdl`](kkt::SparseLdl) (the
+//!   default; all symbolic work done once) and [`FaerLdlt`](kkt::FaerLdlt) (faer's
+//!   general factorization), selected by [`IpmSolver`]'s type parameter.
 //! - `solver`: [`IpmSolver`]: initialization (bound push, least-squares multipliers),
 //!   inertia correction (Algorithm IC), fraction-to-the-boundary rule, filter line search
 //!   with switching condition, Armijo and second-order corrections, monotone barrier

@@ -7,7 +7,7 @@ use super::IpmError;
 use super::assembly::KktAssembly;
 use super::filter::Filter;
 use super::iterate::{Iterate, inf_norm};
-use super::kkt::{FaerLdlt, Inertia, KktSolver};
+use super::kkt::{Inertia, KktSolver, SparseLdl};
 use super::log::{IterationRecord, StepKind};
 use super::options::{IpmOptions, MuStrategy};
 use super::problem::{Layout, RowKind, check_dim};
@@ -170,13 +170,16 @@ pub(crate) struct State {
 }
 
 /// The native primal-dual interior-point solver (IPOPT's algorithm, Wächter & Biegler
-/// 2006) for any [`Nlp`], generic over the KKT linear solver.
+/// 2006) for any [`Nlp`], generic over the KKT linear solver: `IpmSolver` (default
+/// [`SparseLdl`]) or `IpmSolver<FaerLdlt>` (faer's general sparse LDLᵀ).
+///
+/// [`FaerLdlt`]: super::kkt::FaerLdlt
 ///
 /// Building it analyses the problem's structure and allocates all memory; each
 /// [`solve`](IpmSolver::solve) reuses it. Only entering the restoration phase for the
 /// first time allocates (the restoration problem's own solver, kept for later calls).
 #[derive(Debug)]
-pub struct IpmSolver<K: KktSolver = FaerLdlt> {
+pub struct IpmSolver<K: KktSolver = SparseLdl> {
     pub(crate) options: IpmOptions,
     pub(crate) layout: Layout,
     pub(crate) asm: KktAssembly,

@@ -53,7 +53,12 @@ pub struct FaerLdlt {
 }
 
 /// One solve with the factorization (no refinement).
-fn backsolve(symbolic: &SymbolicCholesky<usize>, l_values: &[f64], mem: &mut MemBuffer, v: &mut [f64]) {
+fn backsolve(
+    symbolic: &SymbolicCholesky<usize>,
+    l_values: &[f64],
+    mem: &mut MemBuffer,
+    v: &mut [f64],
+) {
     let ldlt = LdltRef::new(symbolic, l_values);
     let stack = MemStack::new(mem);
     let n = v.len();
@@ -129,7 +134,6 @@ impl FaerLdlt {
         }
         inertia
     }
-
 }
 
 impl FaerLdlt {
@@ -245,14 +249,11 @@ impl KktSolver for FaerLdlt {
             return Err(KktError::NotFactored);
         }
         let (symbolic, l_values, mem) = (&self.symbolic, &self.l_values, &mut self.mem);
-        let ratio = self.refinement.solve(
-            &self.pattern,
-            &self.values,
-            self.max_abs,
-            rhs,
-            &mut |v| backsolve(symbolic, l_values, mem, v),
-        );
+        let ratio =
+            self.refinement
+                .solve(&self.pattern, &self.values, self.max_abs, rhs, &mut |v| {
+                    backsolve(symbolic, l_values, mem, v)
+                });
         Ok(ratio)
     }
 }
-

@@ -17,13 +17,18 @@
 //! - [`pattern`]: [`KktPattern`], the upper-triangular CSC structure and the scatter map
 //!   from coordinate entries to value slots, built once.
 //! - [`faer_ldlt`]: [`FaerLdlt`], a [`KktSolver`] on faer's sparse LDLᵀ (AMD ordering).
+//! - [`sparse_ldl`]: [`SparseLdl`], an up-looking sparse LDLᵀ whose symbolic work (AMD
+//!   ordering, elimination tree, row patterns of L) is all done once: several times faster
+//!   than faer's on the very sparse KKT matrices of stage-structured problems.
 
 pub mod faer_ldlt;
 pub mod pattern;
 mod refine;
+pub mod sparse_ldl;
 
 pub use faer_ldlt::{FactorizationKind, FaerLdlt};
 pub use pattern::KktPattern;
+pub use sparse_ldl::SparseLdl;
 
 use thiserror::Error;
 

@@ -32,12 +32,26 @@ pub(crate) fn row_max(pattern: &KktPattern, values: &[f64], row_max: &mut [f64])
     row_max.fill(0.0);
     let (ptr, rows) = (pattern.col_ptr(), pattern.row_idx());
     let mut all = 0.0f64;
+    // Plain comparisons (not f64::max): NaN entries are caught by the factorization.
     for j in 0..pattern.dim() {
-        for (&i, &v) in rows[ptr[j]..ptr[j + 1]].iter().zip(&values[ptr[j]..ptr[j + 1]]) {
+        let mut col = 0.0f64;
+        for (&i, &v) in rows[ptr[j]..ptr[j + 1]]
+            .iter()
+            .zip(&values[ptr[j]..ptr[j + 1]])
+        {
             let a = v.abs();
-            row_max[i] = row_max[i].max(a);
-            row_max[j] = row_max[j].max(a);
-            all = all.max(a);
+            if a > row_max[i] {
+                row_max[i] = a;
+            }
+            if a > col {
+                col = a;
+            }
+        }
+        if col > row_max[j] {
+            row_max[j] = col;
+        }
+        if col > all {
+            all = col;
         }
     }
     all

@@ -1,0 +1,316 @@
+//! A [`KktSolver`] of its own: an up-looking sparse LDLᵀ whose whole symbolic work
+//! (AMD ordering from faer, elimination tree, the pattern of every row of L and the slot
+//! of every entry) is done once, so that a numeric factorization is only the arithmetic.
+//!
+//! It exploits that the KKT structure never changes during a solve (nor between MPC
+//! re-solves): faer's general factorization recomputes the reach of every row and
+//! permutes the matrix on each call, which for the hopper's very sparse KKT matrices
+//! (about 8 entries of L per column) costs several times the arithmetic. No pivoting:
+//! like [`FaerLdlt`](super::FaerLdlt) it relies on the static regularization and on
+//! iterative refinement, and counts the inertia from the signs of D.
+
+use faer::dyn_stack::{MemBuffer, MemStack};
+use faer::sparse::SymbolicSparseColMatRef;
+use faer::sparse::linalg::amd;
+
+use super::refine::{Refinement, count_pivot, row_max, static_regularization};
+use super::{Inertia, KktError, KktPattern, KktSolver};
+
+/// The numeric factor and what its substitutions need.
+#[derive(Debug, Clone)]
+struct Factor {
+    /// `fwd[new] = old`.
+    fwd: Vec<usize>,
+    /// L by columns: rows `l_row[q]` for `l_ptr[j] ≤ q < l_ptr[j+1]`, ascending.
+    l_ptr: Vec<usize>,
+    l_row: Vec<usize>,
+    l_val: Vec<f64>,
+    d: Vec<f64>,
+    work: Vec<f64>,
+}
+
+/// Up-looking sparse LDLᵀ with precomputed symbolic structure.
+#[derive(Debug, Clone)]
+pub struct SparseLdl {
+    pattern: KktPattern,
+    f: Factor,
+    /// Permuted upper-triangular columns: for column k, entries `a_ptr[k]..a_ptr[k+1]`
+    /// with permuted row `a_row[p]` (< k) and source slot `a_src[p]`.
+    a_ptr: Vec<usize>,
+    a_row: Vec<usize>,
+    a_src: Vec<usize>,
+    /// Source slot of the diagonal of every permuted column.
+    a_diag: Vec<usize>,
+    /// Static regularization of every permuted column.
+    reg: Vec<f64>,
+    /// Pattern of every row of L (strictly lower, ascending): columns `r_col[q]` for
+    /// `r_ptr[k] ≤ q < r_ptr[k+1]`, and the slot of L_kj in `l_val`.
+    r_ptr: Vec<usize>,
+    r_col: Vec<usize>,
+    r_pos: Vec<usize>,
+    x: Vec<f64>,
+    values: Vec<f64>,
+    row_max: Vec<f64>,
+    max_abs: f64,
+    refinement: Refinement,
+    factored: bool,
+}
+
+impl SparseLdl {
+    /// Number of strictly-lower entries of L (a measure of fill-in).
+    pub fn factor_len(&self) -> usize {
+        self.f.l_val.len()
+    }
+
+    /// The pivots `D` of the last factorization in factor order.
+    pub fn pivots(&self) -> &[f64] {
+        &self.f.d
+    }
+}
+
+impl Factor {
+    /// Forward, diagonal and backward substitution in place (no refinement).
+    fn backsolve(&mut self, v: &mut [f64]) {
+        let n = self.d.len();
+        let y = &mut self.work;
+        for k in 0..n {
+            y[k] = v[self.fwd[k]];
+        }
+        for j in 0..n {
+            let yj = y[j];
+            if yj != 0.0 {
+                let col = self.l_ptr[j]..self.l_ptr[j + 1];
+                for (&i, &l) in self.l_row[col.clone()].iter().zip(&self.l_val[col]) {
+                    y[i] -= l * yj;
+                }
+            }
+        }
+        for (yj, dj) in y.iter_mut().zip(&self.d) {
+            *yj /= dj;
+        }
+        for j in (0..n).rev() {
+            let col = self.l_ptr[j]..self.l_ptr[j + 1];
+            let mut acc = y[j];
+            for (&i, &l) in self.l_row[col.clone()].iter().zip(&self.l_val[col]) {
+                acc -= l * y[i];
+            }
+            y[j] = acc;
+        }
+        for k in 0..n {
+            v[self.fwd[k]] = y[k];
+        }
+    }
+}
+
+impl KktSolver for SparseLdl {
+    fn new(pattern: &KktPattern) -> Result<Self, KktError> {
+        let n = pattern.dim();
+        let (col_ptr, row_idx) = (pattern.col_ptr(), pattern.row_idx());
+        // Fill-reducing ordering.
+        let mut fwd = vec![0usize; n];
+        let mut inv = vec![0usize; n];
+        {
+            let structure = SymbolicSparseColMatRef::new_checked(n, n, col_ptr, None, row_idx);
+            let mut mem = MemBuffer::try_new(amd::order_scratch::<usize>(n, pattern.nnz()))
+                .map_err(|e| KktError::OutOfMemory(format!("{e:?}")))?;
+            amd::order(
+                &mut fwd,
+                &mut inv,
+                structure,
+                amd::Control::default(),
+                MemStack::new(&mut mem),
+            )
+            .map_err(|e| KktError::Analysis(format!("{e:?}")))?;
+        }
+        // Permuted upper triangle, column by column, with the source slot of each entry.
+        let mut counts = vec![0usize; n];
+        for j in 0..n {
+            for &i in &row_idx[col_ptr[j]..col_ptr[j + 1]] {
+                if i != j {
+                    counts[inv[i].max(inv[j])] += 1;
+                }
+            }
+        }
+        let mut a_ptr = vec![0usize; n + 1];
+        for k in 0..n {
+            a_ptr[k + 1] = a_ptr[k] + counts[k];
+        }
+        let mut fill = a_ptr.clone();
+        let mut a_row = vec![0usize; a_ptr[n]];
+        let mut a_src = vec![0usize; a_ptr[n]];
+        let mut a_diag = vec![0usize; n];
+        for j in 0..n {
+            for (p, &i) in row_idx
+                .iter()
+                .enumerate()
+                .take(col_ptr[j + 1])
+                .skip(col_ptr[j])
+            {
+                if i == j {
+                    a_diag[inv[j]] = p;
+                } else {
+                    let (r, c) = (inv[i].min(inv[j]), inv[i].max(inv[j]));
+                    a_row[fill[c]] = r;
+                    a_src[fill[c]] = p;
+                    fill[c] += 1;
+                }
+            }
+        }
+        // Elimination tree (Liu, with path compression through `ancestor`).
+        const NONE: usize = usize::MAX;
+        let mut parent = vec![NONE; n];
+        let mut ancestor = vec![NONE; n];
+        for k in 0..n {
+            for &r in &a_row[a_ptr[k]..a_ptr[k + 1]] {
+                let mut i = r;
+                while i != NONE && i < k {
+                    let next = ancestor[i];
+                    ancestor[i] = k;
+                    if next == NONE {
+                        parent[i] = k;
+                    }
+                    i = next;
+                }
+            }
+        }
+        // Row patterns of L: the reach of each column's entries in the etree.
+        let mut flag = vec![NONE; n];
+        let mut r_ptr = vec![0usize; n + 1];
+        let mut r_col = Vec::new();
+        let mut col_count = vec![0usize; n];
+        for k in 0..n {
+            flag[k] = k;
+            let start = r_col.len();
+            for &r in &a_row[a_ptr[k]..a_ptr[k + 1]] {
+                let mut i = r;
+                while flag[i] != k {
+                    flag[i] = k;
+                    r_col.push(i);
+                    i = parent[i];
+                    if i == NONE {
+                        break;
+                    }
+                }
+            }
+            r_col[start..].sort_unstable();
+            for &j in &r_col[start..] {
+                col_count[j] += 1;
+            }
+            r_ptr[k + 1] = r_col.len();
+        }
+        let mut l_ptr = vec![0usize; n + 1];
+        for j in 0..n {
+            l_ptr[j + 1] = l_ptr[j] + col_count[j];
+        }
+        let mut next = l_ptr.clone();
+        let mut l_row = vec![0usize; l_ptr[n]];
+        let mut r_pos = vec![0usize; r_col.len()];
+        for k in 0..n {
+            for q in r_ptr[k]..r_ptr[k + 1] {
+                let j = r_col[q];
+                l_row[next[j]] = k;
+                r_pos[q] = next[j];
+                next[j] += 1;
+            }
+        }
+        let reg = (0..n)
+            .map(|k| static_regularization(pattern.dual_rows()[fwd[k]]))
+            .collect();
+        let nnz_l = l_ptr[n];
+        Ok(Self {
+            pattern: pattern.clone(),
+            f: Factor {
+                fwd,
+                l_ptr,
+                l_row,
+                l_val: vec![0.0; nnz_l],
+                d: vec![0.0; n],
+                work: vec![0.0; n],
+            },
+            a_ptr,
+            a_row,
+            a_src,
+            a_diag,
+            reg,
+            r_ptr,
+            r_col,
+            r_pos,
+            x: vec![0.0; n],
+            values: vec![0.0; pattern.nnz()],
+            row_max: vec![0.0; n],
+            max_abs: 0.0,
+            refinement: Refinement::new(n),
+            factored: false,
+        })
+    }
+
+    fn factor(&mut self, values: &[f64]) -> Result<Inertia, KktError> {
+        if values.len() != self.pattern.nnz() {
+            return Err(KktError::Dimension {
+                what: "KKT values",
+                got: values.len(),
+                expected: self.pattern.nnz(),
+            });
+        }
+        self.values.copy_from_slice(values);
+        self.max_abs = row_max(&self.pattern, values, &mut self.row_max);
+        let n = self.f.d.len();
+        let f = &mut self.f;
+        let mut inertia = Inertia::default();
+        let dual = self.pattern.dual_rows();
+        let mut ok = true;
+        for k in 0..n {
+            // Scatter column k of the permuted upper triangle.
+            for p in self.a_ptr[k]..self.a_ptr[k + 1] {
+                self.x[self.a_row[p]] = values[self.a_src[p]];
+            }
+            let mut dk = values[self.a_diag[k]] + self.reg[k];
+            for q in self.r_ptr[k]..self.r_ptr[k + 1] {
+                let j = self.r_col[q];
+                let pos = self.r_pos[q];
+                let yj = self.x[j];
+                self.x[j] = 0.0;
+                let start = f.l_ptr[j];
+                for (&i, &l) in f.l_row[start..pos].iter().zip(&f.l_val[start..pos]) {
+                    self.x[i] -= l * yj;
+                }
+                let lkj = yj / f.d[j];
+                f.l_val[pos] = lkj;
+                dk -= lkj * yj;
+            }
+            f.d[k] = dk;
+            let original = f.fwd[k];
+            count_pivot(&mut inertia, dk, dual[original], self.row_max[original]);
+            if dk == 0.0 || !dk.is_finite() {
+                // Cannot continue; report what is left as zero.
+                inertia.zero += n - k - 1;
+                self.x.fill(0.0);
+                ok = false;
+                break;
+            }
+        }
+        self.factored = ok && inertia.zero == 0;
+        Ok(inertia)
+    }
+
+    fn solve(&mut self, rhs: &mut [f64]) -> Result<f64, KktError> {
+        let dim = self.f.d.len();
+        if rhs.len() != dim {
+            return Err(KktError::Dimension {
+                what: "KKT right-hand side",
+                got: rhs.len(),
+                expected: dim,
+            });
+        }
+        if !self.factored {
+            return Err(KktError::NotFactored);
+        }
+        let f = &mut self.f;
+        let ratio =
+            self.refinement
+                .solve(&self.pattern, &self.values, self.max_abs, rhs, &mut |v| {
+                    f.backsolve(v)
+                });
+        Ok(ratio)
+    }
+}
