@@ -60,6 +60,11 @@ fn same_optimum_as_ipopt() {
         let reference = solve_ipopt(&nlp, &IpoptOptions::default()).expect("IPOPT runs");
         assert_eq!(reference.status, SolveStatus::Converged, "{name}: IPOPT");
         let rel = (r.objective - reference.objective).abs() / reference.objective.abs();
-        assert!(rel <= 1e-7, "{name}: {} vs IPOPT {}", r.objective, reference.objective);
+        assert!(
+            rel <= 1e-7,
+            "{name}: {} vs IPOPT {}",
+            r.objective,
+            reference.objective
+        );
     }
 }
