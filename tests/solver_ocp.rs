@@ -1,5 +1,7 @@
 //! The native interior-point solver on a stage-structured optimal-control problem: a
 //! damped pendulum swing-up by implicit Euler (tests/solver_common/pendulum.rs).
+// Index loops over the problem's vectors read like the formulas they check.
+#![allow(clippy::needless_range_loop)]
 
 #[path = "solver_common/pendulum.rs"]
 mod pendulum;
@@ -82,8 +84,10 @@ fn pendulum_warm_start_from_a_perturbed_solution() {
     let cold = solver.solve(&p, None, None).expect("matching");
     assert_eq!(cold.status, SolveStatus::Converged);
     let x: Vec<f64> = cold.x.iter().map(|v| v * 1.001).collect();
-    let mut opts = IpmOptions::default();
-    opts.mu_init = 1e-4;
+    let opts = IpmOptions {
+        mu_init: 1e-4,
+        ..IpmOptions::default()
+    };
     solver.set_options(opts).expect("valid");
     let warm = WarmStart {
         x: &x,

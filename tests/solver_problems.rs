@@ -1,8 +1,14 @@
 //! The native interior-point solver on small problems with known solutions.
+// Dense index loops over tiny vectors read like the formulas they check.
+#![allow(clippy::needless_range_loop)]
 
 use hopper::solver::ipm::{IpmError, IpmOptions, IpmSolver, IterationRecord, WarmStart};
 use hopper::solver::{EvalError, Nlp, SolveResult, SolveStatus, SparsityPattern};
 use nalgebra::{DMatrix, DVector};
+
+type ScalarFn = dyn Fn(&[f64]) -> f64;
+type VectorFn = dyn Fn(&[f64], &mut [f64]);
+type HessianFn = dyn Fn(&[f64], f64, &[f64], &mut [f64]);
 
 /// A problem given by closures over dense derivative rules (test helper).
 struct Problem {
@@ -13,13 +19,13 @@ struct Problem {
     g_l: Vec<f64>,
     g_u: Vec<f64>,
     x0: Vec<f64>,
-    f: Box<dyn Fn(&[f64]) -> f64>,
-    grad: Box<dyn Fn(&[f64], &mut [f64])>,
-    g: Box<dyn Fn(&[f64], &mut [f64])>,
+    f: Box<ScalarFn>,
+    grad: Box<VectorFn>,
+    g: Box<VectorFn>,
     jac: SparsityPattern,
-    jac_v: Box<dyn Fn(&[f64], &mut [f64])>,
+    jac_v: Box<VectorFn>,
     hess: SparsityPattern,
-    hess_v: Box<dyn Fn(&[f64], f64, &[f64], &mut [f64])>,
+    hess_v: Box<HessianFn>,
 }
 
 impl Nlp for Problem {
@@ -123,17 +129,16 @@ impl Lcg {
     }
 }
 
+/// The data of an equality-constrained QP.
+struct Qp {
+    q: DMatrix<f64>,
+    c: DVector<f64>,
+    a: DMatrix<f64>,
+    b: DVector<f64>,
+}
+
 /// min ½ xᵀQx + cᵀx s.t. A x = b, Q positive definite, no bounds.
-fn equality_qp(
-    seed: u64,
-    x0: Vec<f64>,
-) -> (
-    Problem,
-    DMatrix<f64>,
-    DVector<f64>,
-    DMatrix<f64>,
-    DVector<f64>,
-) {
+fn equality_qp(seed: u64, x0: Vec<f64>) -> (Problem, Qp) {
     let (n, m) = (6, 3);
     let mut rng = Lcg(seed);
     let b_mat = DMatrix::from_fn(n, n, |_, _| rng.next());
@@ -141,30 +146,24 @@ fn equality_qp(
     let c = DVector::from_fn(n, |_, _| rng.next());
     let a = DMatrix::from_fn(m, n, |_, _| rng.next());
     let b = DVector::from_fn(m, |_, _| rng.next());
-    let (q1, q2, q3, c1, a1, a2, b1) = (
-        q.clone(),
-        q.clone(),
-        q.clone(),
-        c.clone(),
-        a.clone(),
-        a.clone(),
-        b.clone(),
-    );
+    let data = Qp { q, c, a, b };
+    let (q1, q2, q3) = (data.q.clone(), data.q.clone(), data.q.clone());
+    let (c1, c2) = (data.c.clone(), data.c.clone());
+    let (a1, a2) = (data.a.clone(), data.a.clone());
     let p = Problem {
         n,
         m,
         x_l: vec![f64::NEG_INFINITY; n],
         x_u: vec![f64::INFINITY; n],
-        g_l: b.iter().copied().collect(),
-        g_u: b.iter().copied().collect(),
+        g_l: data.b.iter().copied().collect(),
+        g_u: data.b.iter().copied().collect(),
         x0,
         f: Box::new(move |x| {
             let x = DVector::from_column_slice(x);
             0.5 * (x.transpose() * &q1 * &x)[(0, 0)] + c1.dot(&x)
         }),
         grad: Box::new(move |x, g| {
-            let xv = DVector::from_column_slice(x);
-            let r = &q2 * xv + &c;
+            let r = &q2 * DVector::from_column_slice(x) + &c2;
             g.copy_from_slice(r.as_slice());
         }),
         g: Box::new(move |x, g| {
@@ -192,15 +191,7 @@ fn equality_qp(
             }
         }),
     };
-    let _ = b1;
-    let qd = q;
-    let cd = DVector::from_fn(n, |i, _| {
-        let mut rng2 = Lcg(seed);
-        let _ = &mut rng2;
-        i as f64
-    });
-    let _ = cd;
-    (p, qd, DVector::zeros(0), a, b)
+    (p, data)
 }
 
 #[test]
@@ -208,10 +199,8 @@ fn equality_qp_converges_in_one_newton_step_from_any_start() {
     for (seed, start) in [(1u64, 0.0), (7, 5.0), (42, -30.0), (99, 1e3)] {
         let mut rng = Lcg(seed + 1000);
         let x0: Vec<f64> = (0..6).map(|_| start * (1.0 + rng.next())).collect();
-        let (p, q, _, a, b) = equality_qp(seed, x0);
+        let (p, Qp { q, c, a, b }) = equality_qp(seed, x0);
         // Dense KKT solution: [Q Aᵀ; A 0] [x; y] = [−c; b].
-        let mut c = vec![0.0; 6];
-        (p.grad)(&[0.0; 6], &mut c);
         let (n, m) = (6, 3);
         let mut k = DMatrix::zeros(n + m, n + m);
         k.view_mut((0, 0), (n, n)).copy_from(&q);
@@ -507,8 +496,10 @@ fn warm_start_from_the_solution_is_quick() {
     let mut solver: IpmSolver = IpmSolver::new(&p, IpmOptions::default()).expect("valid");
     let cold = solver.solve(&p, None, None).expect("ok");
     assert_eq!(cold.status, SolveStatus::Converged);
-    let mut opts = IpmOptions::default();
-    opts.mu_init = 1e-6;
+    let opts = IpmOptions {
+        mu_init: 1e-6,
+        ..IpmOptions::default()
+    };
     solver.set_options(opts).expect("valid");
     let warm = WarmStart {
         x: &cold.x,
@@ -561,8 +552,10 @@ fn structure_and_option_errors_are_typed() {
         })
     ));
     let p = hs071();
-    let mut o = IpmOptions::default();
-    o.tol = -1.0;
+    let o = IpmOptions {
+        tol: -1.0,
+        ..IpmOptions::default()
+    };
     assert!(matches!(
         IpmSolver::<hopper::solver::ipm::kkt::FaerLdlt>::new(&p, o),
         Err(IpmError::InvalidOption { name: "tol", .. })
@@ -615,5 +608,144 @@ fn log_rows_are_formatted_as_ipopt_prints_them() {
     assert_eq!(
         rec.to_string(),
         "  12r 1.7410406e+01 8.38e-01 2.05e+01  -0.3 7.97e-01  -4.0 3.19e-01 1.00e+00f  1"
+    );
+}
+
+/// min √(1 + (x − 2)²) with the objective undefined (an evaluation error) for x > 4.
+/// Newton's step from x = 0.5 overshoots to ≈ 5.4, into the undefined region.
+struct PseudoHuber {
+    x0: f64,
+}
+
+impl Nlp for PseudoHuber {
+    fn num_variables(&self) -> usize {
+        1
+    }
+    fn num_constraints(&self) -> usize {
+        0
+    }
+    fn variable_bounds(&self, l: &mut [f64], u: &mut [f64]) {
+        l[0] = f64::NEG_INFINITY;
+        u[0] = f64::INFINITY;
+    }
+    fn constraint_bounds(&self, _: &mut [f64], _: &mut [f64]) {}
+    fn initial_point(&self, x: &mut [f64]) {
+        x[0] = self.x0;
+    }
+    fn objective(&self, x: &[f64]) -> Result<f64, EvalError> {
+        if x[0] > 4.0 {
+            return Err(EvalError(format!("undefined at x = {}", x[0])));
+        }
+        Ok((1.0 + (x[0] - 2.0).powi(2)).sqrt())
+    }
+    fn gradient(&self, x: &[f64], g: &mut [f64]) -> Result<(), EvalError> {
+        let d = x[0] - 2.0;
+        g[0] = d / (1.0 + d * d).sqrt();
+        Ok(())
+    }
+    fn constraints(&self, _: &[f64], _: &mut [f64]) -> Result<(), EvalError> {
+        Ok(())
+    }
+    fn jacobian_structure(&self) -> SparsityPattern {
+        SparsityPattern::default()
+    }
+    fn jacobian_values(&self, _: &[f64], _: &mut [f64]) -> Result<(), EvalError> {
+        Ok(())
+    }
+    fn hessian_structure(&self) -> SparsityPattern {
+        pattern(&[(0, 0)])
+    }
+    fn hessian_values(&self, x: &[f64], s: f64, _: &[f64], v: &mut [f64]) -> Result<(), EvalError> {
+        let d = x[0] - 2.0;
+        v[0] = s / (1.0 + d * d).powf(1.5);
+        Ok(())
+    }
+}
+
+#[test]
+fn evaluation_errors_at_trial_points_shorten_the_step() {
+    let p = PseudoHuber { x0: 0.5 };
+    let (r, log) = solve_logged(&p, IpmOptions::default());
+    assert_eq!(r.status, SolveStatus::Converged);
+    assert!((r.x[0] - 2.0).abs() < 1e-6, "{:?}", r.x);
+    // The first full step lands in the undefined region: it must have been cut back.
+    assert!(log[1].alpha_pr < 1.0 && log[1].ls > 1, "{}", log[1]);
+}
+
+#[test]
+fn evaluation_error_at_the_start_is_a_numerical_failure() {
+    let p = PseudoHuber { x0: 5.0 };
+    let (r, _) = solve_logged(&p, IpmOptions::default());
+    assert_eq!(r.status, SolveStatus::NumericalFailure);
+    assert_eq!(r.x, vec![5.0]);
+    assert!(r.objective.is_nan() && r.dual_infeasibility.is_nan());
+}
+
+#[test]
+fn fixed_variables_and_free_rows() {
+    // min (x0 − 1)² + (x1 − 2)² + x2·x0  s.t.  x0 + x1 ≤ 2, −∞ ≤ x0·x1 ≤ ∞ (free),
+    // x2 fixed at 3. Optimum x = (−0.5, 2, 3) with the inequality inactive; the fixed
+    // variable's multiplier is z_L − z_U = ∂f/∂x2 = x0 = −0.5.
+    let p = Problem {
+        n: 3,
+        m: 2,
+        x_l: vec![f64::NEG_INFINITY, f64::NEG_INFINITY, 3.0],
+        x_u: vec![f64::INFINITY, f64::INFINITY, 3.0],
+        g_l: vec![f64::NEG_INFINITY, f64::NEG_INFINITY],
+        g_u: vec![2.0, f64::INFINITY],
+        x0: vec![0.0, 0.0, 0.0],
+        f: Box::new(|x| (x[0] - 1.0).powi(2) + (x[1] - 2.0).powi(2) + x[2] * x[0]),
+        grad: Box::new(|x, g| {
+            g[0] = 2.0 * (x[0] - 1.0) + x[2];
+            g[1] = 2.0 * (x[1] - 2.0);
+            g[2] = x[0];
+        }),
+        g: Box::new(|x, g| {
+            g[0] = x[0] + x[1];
+            g[1] = x[0] * x[1];
+        }),
+        jac: pattern(&[(0, 0), (0, 1), (1, 0), (1, 1)]),
+        jac_v: Box::new(|x, v| {
+            v[0] = 1.0;
+            v[1] = 1.0;
+            v[2] = x[1];
+            v[3] = x[0];
+        }),
+        hess: pattern(&[(0, 0), (1, 1), (2, 0), (1, 0)]),
+        hess_v: Box::new(|_, s, y, v| {
+            v[0] = 2.0 * s;
+            v[1] = 2.0 * s;
+            v[2] = s;
+            v[3] = y[1];
+        }),
+    };
+    let (r, _) = solve_logged(&p, IpmOptions::default());
+    assert_eq!(r.status, SolveStatus::Converged);
+    let expect = [-0.5, 2.0, 3.0];
+    for j in 0..3 {
+        assert!((r.x[j] - expect[j]).abs() < 1e-6, "{:?}", r.x);
+    }
+    assert_eq!(r.x[2], 3.0, "a fixed variable stays exactly at its value");
+    assert!(
+        (r.z_upper[2] - 0.5).abs() < 1e-6 && r.z_lower[2] == 0.0,
+        "{:?} {:?}",
+        r.z_lower,
+        r.z_upper
+    );
+    assert_eq!(r.y[1], 0.0, "a free row has no multiplier");
+    assert!(r.y[0].abs() < 1e-6, "the inequality is inactive");
+}
+
+#[test]
+fn hs071_with_the_faer_kkt_solver() {
+    let p = hs071();
+    let mut solver: IpmSolver<hopper::solver::ipm::kkt::FaerLdlt> =
+        IpmSolver::new(&p, IpmOptions::default()).expect("valid");
+    let r = solver.solve(&p, None, None).expect("matching");
+    assert_eq!(r.status, SolveStatus::Converged);
+    assert!(
+        (r.objective - 17.014_017_3).abs() < 1e-6,
+        "f = {}",
+        r.objective
     );
 }

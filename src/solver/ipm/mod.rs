@@ -2,7 +2,7 @@
 //! Biegler 2006, "On the implementation of an interior-point filter line-search algorithm
 //! for large-scale nonlinear programming").
 //!
-//! It solves any [`Nlp`](crate::solver::Nlp)
+//! It solves any [`Nlp`]
 //!
 //! ```text
 //!     minimize f(x)   subject to   g_L ≤ g(x) ≤ g_U,   x_L ≤ x ≤ x_U
@@ -20,7 +20,9 @@
 //!
 //! - [`options`]: [`IpmOptions`] (IPOPT's names and defaults) and [`MuStrategy`].
 //! - [`kkt`]: the [`KktSolver`](kkt::KktSolver) trait, the KKT sparsity structure, and
-//!   [`FaerLdlt`](kkt::FaerLdlt), the sparse LDLᵀ on faer with inertia counting.
+//!   two sparse LDLᵀ solvers with inertia counting: [`SparseLdl`](kkt::SparseLdl) (the
+//!   default; all symbolic work done once) and [`FaerLdlt`](kkt::FaerLdlt) (faer's
+//!   general factorization), selected by [`IpmSolver`]'s type parameter.
 //! - `solver`: [`IpmSolver`]: initialization (bound push, least-squares multipliers),
 //!   inertia correction (Algorithm IC), fraction-to-the-boundary rule, filter line search
 //!   with switching condition, Armijo and second-order corrections, monotone barrier

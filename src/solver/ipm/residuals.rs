@@ -247,11 +247,11 @@ pub(crate) fn barrier_gradient(
 /// Largest violation of the constraint bounds by g and of the variable bounds by x.
 pub(crate) fn bound_violation(layout: &Layout, x: &[f64], g: &[f64]) -> f64 {
     let mut v = 0.0f64;
-    for i in 0..layout.m {
-        v = v.max(layout.g_l[i] - g[i]).max(g[i] - layout.g_u[i]);
+    for ((&gi, &l), &u) in g.iter().zip(&layout.g_l).zip(&layout.g_u) {
+        v = v.max(l - gi).max(gi - u);
     }
-    for j in 0..layout.n {
-        v = v.max(layout.x_l[j] - x[j]).max(x[j] - layout.x_u[j]);
+    for ((&xj, &l), &u) in x.iter().zip(&layout.x_l).zip(&layout.x_u) {
+        v = v.max(l - xj).max(xj - u);
     }
     v
 }

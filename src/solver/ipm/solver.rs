@@ -7,7 +7,7 @@ use super::IpmError;
 use super::assembly::KktAssembly;
 use super::filter::Filter;
 use super::iterate::{Iterate, inf_norm};
-use super::kkt::{FaerLdlt, Inertia, KktSolver};
+use super::kkt::{Inertia, KktSolver, SparseLdl};
 use super::log::{IterationRecord, StepKind};
 use super::options::{IpmOptions, MuStrategy};
 use super::problem::{Layout, RowKind, check_dim};
@@ -74,6 +74,9 @@ pub struct WarmStart<'a> {
     pub z_upper: Option<&'a [f64]>,
 }
 
+/// A stop test asked after every accepted step with the layout, the iterate and g(x).
+pub(crate) type StopHook<'a> = dyn FnMut(&Layout, &Iterate, &[f64]) -> bool + 'a;
+
 /// How the core iteration ended (the restoration phase needs more than [`SolveStatus`]).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub(crate) enum Outcome {
@@ -116,6 +119,8 @@ pub(crate) struct Workspace {
     pub diag_c: Vec<f64>,
     pub rhs: Vec<f64>,
     pub filter: Filter,
+    /// Whether f, ∇f, g, J and the residuals belong to the current x.
+    pub evaluated: bool,
 }
 
 impl Workspace {
@@ -148,6 +153,7 @@ impl Workspace {
             diag_c: vec![0.0; m],
             rhs: vec![0.0; n + m],
             filter: Filter::with_capacity(2 * max_iter.min(100_000) + 8),
+            evaluated: false,
         }
     }
 }
@@ -164,13 +170,16 @@ pub(crate) struct State {
 }
 
 /// The native primal-dual interior-point solver (IPOPT's algorithm, Wächter & Biegler
-/// 2006) for any [`Nlp`], generic over the KKT linear solver.
+/// 2006) for any [`Nlp`], generic over the KKT linear solver: `IpmSolver` (default
+/// [`SparseLdl`]) or `IpmSolver<FaerLdlt>` (faer's general sparse LDLᵀ).
+///
+/// [`FaerLdlt`]: super::kkt::FaerLdlt
 ///
 /// Building it analyses the problem's structure and allocates all memory; each
 /// [`solve`](IpmSolver::solve) reuses it. Only entering the restoration phase for the
 /// first time allocates (the restoration problem's own solver, kept for later calls).
 #[derive(Debug)]
-pub struct IpmSolver<K: KktSolver = FaerLdlt> {
+pub struct IpmSolver<K: KktSolver = SparseLdl> {
     pub(crate) options: IpmOptions,
     pub(crate) layout: Layout,
     pub(crate) asm: KktAssembly,
@@ -190,7 +199,7 @@ impl<K: KktSolver> IpmSolver<K> {
     pub fn new(nlp: &dyn Nlp, options: IpmOptions) -> Result<Self, IpmError> {
         options.validate()?;
         let layout = Layout::new(nlp)?;
-        let asm = KktAssembly::new(&layout);
+        let asm = KktAssembly::new(&layout)?;
         let linear = K::new(&asm.pattern)?;
         let ws = Workspace::new(&layout, options.max_iter);
         let resto_buf = RestorationBuffers::new(&layout);
@@ -203,6 +212,11 @@ impl<K: KktSolver> IpmSolver<K> {
             resto: None,
             resto_buf,
         })
+    }
+
+    /// The structure of the reduced KKT matrix (variables first, then constraints).
+    pub fn kkt_pattern(&self) -> &super::kkt::KktPattern {
+        &self.asm.pattern
     }
 
     /// The options in use.
@@ -287,21 +301,30 @@ impl<K: KktSolver> IpmSolver<K> {
             }
         }
         let mut y = ws.it.y.clone();
-        for i in 0..layout.m {
-            if layout.rows[i] == RowKind::Free {
-                y[i] = 0.0;
+        for (yi, kind) in y.iter_mut().zip(&layout.rows) {
+            if *kind == RowKind::Free {
+                *yi = 0.0;
             }
         }
-        let dual = inf_norm(&ws.lag_x);
+        // Residuals that could not be evaluated at the final x are reported as NaN.
+        let (objective, violation, dual) = if ws.evaluated {
+            (
+                ws.f,
+                bound_violation(layout, &ws.it.x, &ws.g),
+                inf_norm(&ws.lag_x),
+            )
+        } else {
+            (f64::NAN, f64::NAN, f64::NAN)
+        };
         SolveResult {
             status,
             x: ws.it.x.clone(),
             y,
             z_lower,
             z_upper,
-            objective: ws.f,
+            objective,
             iterations,
-            max_constraint_violation: bound_violation(layout, &ws.it.x, &ws.g),
+            max_constraint_violation: violation,
             dual_infeasibility: dual,
             solve_seconds: seconds,
         }
@@ -314,13 +337,15 @@ impl<K: KktSolver> IpmSolver<K> {
         nlp: &dyn Nlp,
         warm: Option<WarmStart<'_>>,
         callback: &mut dyn FnMut(&IterationRecord),
-        mut hook: Option<&mut dyn FnMut(&Layout, &Iterate, &[f64]) -> bool>,
+        mut hook: Option<&mut StopHook<'_>>,
         iter_offset: usize,
     ) -> (Outcome, usize) {
         let opts = self.options.clone();
+        self.ws.evaluated = false;
         if self.initialize(nlp, warm).is_err() {
             return (Outcome::NumericalFailure, 0);
         }
+        self.ws.evaluated = true;
         let theta0 = self.update_residuals().theta;
         let mut st = State {
             mu: opts.mu_init,
@@ -346,13 +371,6 @@ impl<K: KktSolver> IpmSolver<K> {
             ls: 0,
         };
         loop {
-            if nlp
-                .hessian_values(&self.ws.it.x, 1.0, &self.ws.it.y, &mut self.ws.hess)
-                .is_err()
-                || !all_finite(&self.ws.hess)
-            {
-                return (Outcome::NumericalFailure, st.iter);
-            }
             let err = self.update_residuals();
             rec.iter = iter_offset + st.iter;
             rec.objective = self.ws.f;
@@ -370,6 +388,13 @@ impl<K: KktSolver> IpmSolver<K> {
             }
             if st.iter >= opts.max_iter {
                 return (Outcome::MaxIterations, st.iter);
+            }
+            if nlp
+                .hessian_values(&self.ws.it.x, 1.0, &self.ws.it.y, &mut self.ws.hess)
+                .is_err()
+                || !all_finite(&self.ws.hess)
+            {
+                return (Outcome::NumericalFailure, st.iter);
             }
             // Barrier parameter update (monotone Fiacco–McCormick).
             match opts.mu_strategy {
@@ -424,6 +449,7 @@ impl<K: KktSolver> IpmSolver<K> {
                         self.ws.filter.add(t, p);
                     }
                     if self.accept_trial(nlp, st.mu).is_err() {
+                        self.ws.evaluated = false;
                         return (Outcome::NumericalFailure, st.iter);
                     }
                 }
@@ -720,14 +746,10 @@ impl<K: KktSolver> IpmSolver<K> {
             };
         }
         let c = if soc { &ws.c_soc } else { &ws.c };
-        for i in 0..m {
-            ws.rhs[n + i] = match layout.rows[i] {
-                RowKind::Equality => -c[i],
-                RowKind::Inequality(k) => {
-                    let r_s = ws.phi_s[k] - ws.it.y[i];
-                    let d_inv = ws.d_s_inv[k];
-                    -(c[i] + r_s * d_inv)
-                }
+        for (i, (r, &ci)) in ws.rhs[n..].iter_mut().zip(c).enumerate() {
+            *r = match layout.rows[i] {
+                RowKind::Equality => -ci,
+                RowKind::Inequality(k) => -(ci + (ws.phi_s[k] - ws.it.y[i]) * ws.d_s_inv[k]),
                 RowKind::Free => 0.0,
             };
         }
