@@ -100,7 +100,7 @@ fn invalid_settings_are_typed_errors_naming_the_field() {
             ..IpoptOptions::default()
         },
         IpoptOptions {
-            bound_relax_factor: Some(-1e-9),
+            bound_relax_factor: -1e-9,
             ..IpoptOptions::default()
         },
         IpoptOptions::default().with_option(

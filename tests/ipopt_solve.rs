@@ -9,7 +9,7 @@ use common::problems::{Duplicated, EqualityQp, Hs071, Infeasible, Rosenbrock};
 use hopper::solver::ipopt::{
     ApplicationReturnStatus, IpoptOptions, IpoptSolver, MuStrategy, solve_ipopt,
 };
-use hopper::solver::{Nlp, SolveResult, SolveStatus};
+use hopper::solver::{EvalError, Nlp, SolveResult, SolveStatus, SparsityPattern};
 use nalgebra::{DMatrix, DVector};
 
 /// ‖∇f + Jᵀy − z_L + z_U‖∞ computed here, independently of the backend.
@@ -239,4 +239,101 @@ fn concurrent_solves_are_serialized_and_correct() {
             assert_eq!(result.status, SolveStatus::Infeasible);
         }
     }
+}
+
+/// `min ½k(x0 + 1)² + ½(x1 − 2)²  s.t.  g(x) = x0 ≥ 0` as a constraint (not a bound), with
+/// a stiff k = 1e4: the solution is (0, 2) with y = −k, the shape of the hops' foot
+/// clearance at touchdown (multiplier ≈ 9e3).
+struct StiffInequality;
+
+impl StiffInequality {
+    const K: f64 = 1e4;
+}
+
+impl Nlp for StiffInequality {
+    fn num_variables(&self) -> usize {
+        2
+    }
+    fn num_constraints(&self) -> usize {
+        1
+    }
+    fn variable_bounds(&self, lower: &mut [f64], upper: &mut [f64]) {
+        lower.fill(f64::NEG_INFINITY);
+        upper.fill(f64::INFINITY);
+    }
+    fn constraint_bounds(&self, lower: &mut [f64], upper: &mut [f64]) {
+        lower[0] = 0.0;
+        upper[0] = f64::INFINITY;
+    }
+    fn initial_point(&self, x: &mut [f64]) {
+        x.copy_from_slice(&[1.0, 0.0]);
+    }
+    fn objective(&self, x: &[f64]) -> Result<f64, EvalError> {
+        Ok(0.5 * Self::K * (x[0] + 1.0).powi(2) + 0.5 * (x[1] - 2.0).powi(2))
+    }
+    fn gradient(&self, x: &[f64], grad: &mut [f64]) -> Result<(), EvalError> {
+        grad[0] = Self::K * (x[0] + 1.0);
+        grad[1] = x[1] - 2.0;
+        Ok(())
+    }
+    fn constraints(&self, x: &[f64], g: &mut [f64]) -> Result<(), EvalError> {
+        g[0] = x[0];
+        Ok(())
+    }
+    fn jacobian_structure(&self) -> SparsityPattern {
+        let mut pattern = SparsityPattern::default();
+        pattern.push(0, 0);
+        pattern
+    }
+    fn jacobian_values(&self, _x: &[f64], values: &mut [f64]) -> Result<(), EvalError> {
+        values[0] = 1.0;
+        Ok(())
+    }
+    fn hessian_structure(&self) -> SparsityPattern {
+        let mut pattern = SparsityPattern::default();
+        pattern.push(0, 0);
+        pattern.push(1, 1);
+        pattern
+    }
+    fn hessian_values(
+        &self,
+        _x: &[f64],
+        objective_factor: f64,
+        _y: &[f64],
+        values: &mut [f64],
+    ) -> Result<(), EvalError> {
+        values[0] = objective_factor * Self::K;
+        values[1] = objective_factor;
+        Ok(())
+    }
+}
+
+/// A relaxed inequality ends on its relaxed bound: at `bound_relax_factor` 1e-9 the point
+/// is 1e-9 outside g ≥ 0, within `constr_viol_tol`, but its complementarity against the
+/// true bound is |y| · 1e-9 = 1e-5 > `compl_inf_tol`, and the verification refuses it.
+/// The default (no relaxation) converges with y = −k.
+#[test]
+fn active_inequality_with_a_large_multiplier_converges_without_bound_relaxation() {
+    let solver = IpoptSolver::new(IpoptOptions::default()).unwrap();
+    let outcome = solver.solve_detailed(&StiffInequality).unwrap();
+    assert_converged(&outcome.result);
+    assert!(outcome.complementarity <= 1e-6, "{outcome:?}");
+    assert!(outcome.result.x[0] >= 0.0, "{outcome:?}");
+    assert_relative_eq!(outcome.result.y[0], -StiffInequality::K, max_relative = 1e-6);
+    assert_relative_eq!(outcome.result.x[1], 2.0, epsilon = 1e-8);
+
+    let relaxed = IpoptSolver::new(IpoptOptions {
+        bound_relax_factor: 1e-9,
+        ..IpoptOptions::default()
+    })
+    .unwrap()
+    .solve_detailed(&StiffInequality)
+    .unwrap();
+    assert_eq!(
+        relaxed.ipopt_status,
+        ApplicationReturnStatus::SolveSucceeded
+    );
+    assert!(relaxed.result.max_constraint_violation <= 1e-8, "{relaxed:?}");
+    assert!(relaxed.complementarity > 1e-6, "{relaxed:?}");
+    assert_eq!(relaxed.result.status, SolveStatus::NumericalFailure);
 }

@@ -25,8 +25,10 @@
 //! What Ipopt 3.11.9 (Debian's) does that a caller would not expect, measured here:
 //! - With its default `bound_relax_factor` 1e-8 it reports `Solve_Succeeded` at points that
 //!   violate inequality constraints by up to 1e-8 · |bound| (HS071: 5e-8 and, with x1
-//!   fixed, 2.5e-7), more than `constr_viol_tol` = 1e-8; hence
-//!   [`IpoptOptions::bound_relax_factor`].
+//!   fixed, 2.5e-7), more than `constr_viol_tol` = 1e-8. A smaller factor is not enough:
+//!   an active inequality ends on its relaxed bound, and its complementarity against the
+//!   true bound is multiplier × relaxation (the hops with foot clearance: 9.2e-6 at 1e-9).
+//!   Hence [`IpoptOptions::bound_relax_factor`] is 0 unless set.
 //! - For fixed variables (x_L = x_U, removed by `fixed_variable_treatment make_parameter`)
 //!   it returns `mult_x_L` = `mult_x_U` = 0; [`verify`] recomputes them.
 //! - It reads `ipopt.opt` from the working directory unless `option_file_name` is set to

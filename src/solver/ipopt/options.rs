@@ -10,7 +10,7 @@
 //! | `acceptable_tol`, `acceptable_constr_viol_tol`, `acceptable_dual_inf_tol`, `acceptable_compl_inf_tol` | the strict `tol`, `constr_viol_tol`, `dual_inf_tol`, `compl_inf_tol` | an "acceptable" stop can then happen only at a point that meets the strict tolerances |
 //! | `option_file_name` | `""` | no `ipopt.opt` is read from the working directory |
 //! | `sb` | `yes` | no banner on stdout |
-//! | `bound_relax_factor` | see [`IpoptOptions::bound_relax_factor`] | IPOPT's default 1e-8 lets the final point violate inequalities by more than `constr_viol_tol` |
+//! | `bound_relax_factor` | [`IpoptOptions::bound_relax_factor`], 0 by default | a relaxed inequality ends on its relaxed bound: violated, and with a complementarity of multiplier × relaxation against the true bound |
 //!
 //! IPOPT's scaled overall error is bounded by `tol`; its unscaled constraint violation,
 //! dual infeasibility and complementarity by the three other tolerances, which are the ones
@@ -100,13 +100,17 @@ pub struct IpoptOptions {
     /// Barrier-parameter strategy. Default [`MuStrategy::Monotone`].
     pub mu_strategy: MuStrategy,
     /// IPOPT's `bound_relax_factor`: before the solve, IPOPT widens every inequality and
-    /// bound by this factor × max(1, |bound|), and its final point may use the widened room.
-    /// For variable bounds IPOPT projects the result back (`honor_original_bounds`), for
-    /// constraints it does not. IPOPT's default 1e-8 therefore ends up to 2.5e-7 outside
-    /// HS071's bound of 25. `None` (the default) chooses
-    /// 0.1 · `constr_viol_tol` / max(1, largest finite |g_L|, |g_U| of an inequality), so that
-    /// the relaxation alone cannot violate `constr_viol_tol`. `Some(0.0)` turns it off.
-    pub bound_relax_factor: Option<f64>,
+    /// bound by δ = factor × max(1, |bound|), and its final point may use the widened room.
+    /// For variable bounds IPOPT projects the result back (`honor_original_bounds`); for
+    /// constraints it does not, so an active inequality ends δ outside its bound, and its
+    /// complementarity against the true bound (what [`super::verify`] checks) is |y| · δ.
+    /// Measured: IPOPT's default 1e-8 ends 2.5e-7 outside HS071's bound of 25; on the
+    /// vertical hop with foot clearance (multiplier ≈ 9.2e3 N/m at the touchdown knot) even
+    /// 1e-9 leaves a complementarity of 9.2e-6 > `compl_inf_tol`. No factor > 0 is safe for
+    /// every multiplier, so the default is 0: no relaxation (IPOPT still moves a bound by
+    /// ~ε^¾ · max(1, |bound|) where a slack underflows). A positive factor is for
+    /// experiments; the verification then judges the point against the true bounds.
+    pub bound_relax_factor: f64,
     /// If set, IPOPT also writes its log to this file, at `file_print_level`.
     pub output_file: Option<PathBuf>,
     /// Verbosity of `output_file`, 0 to 12. Default 5.
@@ -125,7 +129,7 @@ impl Default for IpoptOptions {
             max_iter: 3000,
             print_level: 0,
             mu_strategy: MuStrategy::Monotone,
-            bound_relax_factor: None,
+            bound_relax_factor: 0.0,
             output_file: None,
             file_print_level: 5,
             extra: Vec::new(),
@@ -152,9 +156,8 @@ impl IpoptOptions {
         positive("constr_viol_tol", self.constr_viol_tol)?;
         positive("dual_inf_tol", self.dual_inf_tol)?;
         positive("compl_inf_tol", self.compl_inf_tol)?;
-        if let Some(factor) = self.bound_relax_factor
-            && !(factor.is_finite() && factor >= 0.0)
-        {
+        let factor = self.bound_relax_factor;
+        if !(factor.is_finite() && factor >= 0.0) {
             return Err(invalid(
                 "bound_relax_factor",
                 format!("{factor} is not a finite number ≥ 0"),
@@ -195,16 +198,9 @@ impl IpoptOptions {
         Ok(())
     }
 
-    /// The `bound_relax_factor` for a problem whose largest finite |bound| of an inequality
-    /// constraint is `largest_inequality_bound` (0 if there is none).
-    pub fn bound_relax_factor_for(&self, largest_inequality_bound: f64) -> f64 {
-        self.bound_relax_factor
-            .unwrap_or(0.1 * self.constr_viol_tol / largest_inequality_bound.max(1.0))
-    }
-
     /// Every option handed to IPOPT, in order: the fixed ones, the named settings, then
     /// [`extra`](Self::extra).
-    pub(super) fn ipopt_options(&self, largest_inequality_bound: f64) -> Vec<RawOption> {
+    pub(super) fn ipopt_options(&self) -> Vec<RawOption> {
         let num = |name: &str, value: f64| RawOption::new(name, OptionValue::Num(value));
         let int = |name: &str, value: i32| RawOption::new(name, OptionValue::Int(value));
         let text = |name: &str, value: &str| RawOption::new(name, OptionValue::Str(value.into()));
@@ -224,10 +220,7 @@ impl IpoptOptions {
             int("max_iter", max_iter),
             int("print_level", self.print_level),
             text("mu_strategy", self.mu_strategy.as_str()),
-            num(
-                "bound_relax_factor",
-                self.bound_relax_factor_for(largest_inequality_bound),
-            ),
+            num("bound_relax_factor", self.bound_relax_factor),
         ];
         options.extend(self.extra.iter().cloned());
         options

@@ -117,15 +117,7 @@ impl IpoptSolver {
         let nele_jac = jacobian_indices.0.len();
         let nele_hess = hessian_indices.0.len();
         let mut problem = Problem::create(&mut bounds, nele_jac, nele_hess)?;
-        let largest_inequality_bound = bounds
-            .g_lower
-            .iter()
-            .zip(&bounds.g_upper)
-            .filter(|(lower, upper)| lower != upper)
-            .flat_map(|(&lower, &upper)| [lower, upper])
-            .filter(|bound| bound.is_finite())
-            .fold(0.0_f64, |largest, bound| largest.max(bound.abs()));
-        for option in self.options.ipopt_options(largest_inequality_bound) {
+        for option in self.options.ipopt_options() {
             problem.set_option(&option)?;
         }
         if let Some(path) = &self.options.output_file {
