@@ -319,7 +319,11 @@ fn active_inequality_with_a_large_multiplier_converges_without_bound_relaxation(
     assert_converged(&outcome.result);
     assert!(outcome.complementarity <= 1e-6, "{outcome:?}");
     assert!(outcome.result.x[0] >= 0.0, "{outcome:?}");
-    assert_relative_eq!(outcome.result.y[0], -StiffInequality::K, max_relative = 1e-6);
+    assert_relative_eq!(
+        outcome.result.y[0],
+        -StiffInequality::K,
+        max_relative = 1e-6
+    );
     assert_relative_eq!(outcome.result.x[1], 2.0, epsilon = 1e-8);
 
     let relaxed = IpoptSolver::new(IpoptOptions {
@@ -333,7 +337,10 @@ fn active_inequality_with_a_large_multiplier_converges_without_bound_relaxation(
         relaxed.ipopt_status,
         ApplicationReturnStatus::SolveSucceeded
     );
-    assert!(relaxed.result.max_constraint_violation <= 1e-8, "{relaxed:?}");
+    assert!(
+        relaxed.result.max_constraint_violation <= 1e-8,
+        "{relaxed:?}"
+    );
     assert!(relaxed.complementarity > 1e-6, "{relaxed:?}");
     assert_eq!(relaxed.result.status, SolveStatus::NumericalFailure);
 }
