@@ -1,5 +1,6 @@
 //! Command-line interface (clap derive). Each subcommand lives in its own file.
 
+mod bench;
 mod simulate;
 mod solve;
 mod tasks;
@@ -34,6 +35,8 @@ pub enum Command {
     Simulate(simulate::SimulateArgs),
     /// Re-check a solution file: residuals, cost and the simulator replay of its controls.
     Verify(verify::VerifyArgs),
+    /// Measure the solvers: solve times on the tasks, and scaling with the number of knots.
+    Bench(bench::BenchArgs),
 }
 
 /// Where results go by default.
@@ -49,6 +52,7 @@ pub fn main() -> ExitCode {
         Command::Solve(args) => solve::run(&args),
         Command::Simulate(args) => simulate::run(&args),
         Command::Verify(args) => verify::run(&args),
+        Command::Bench(args) => bench::run(&args),
     };
     match outcome {
         Ok(code) => code,
