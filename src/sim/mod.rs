@@ -37,7 +37,7 @@ pub enum SimError {
     /// An input (state, control) holds NaN or infinity.
     #[error("non-finite value in {what}")]
     NonFinite {
-        /// Which input, e.g. "x_init" or "u[12]".
+        /// Which input, e.g. `x_init` or `u[12]`.
         what: String,
     },
     /// The initial state does not have its foot on the ground although knot 0 is in stance.
