@@ -24,6 +24,7 @@ pub mod model;
 pub mod ocp;
 pub mod pipeline;
 pub mod plot;
+pub mod report;
 pub mod sim;
 pub mod solver;
 pub mod verify;

@@ -18,9 +18,15 @@ fn solve_all_writes_verified_solution_files() {
     let _ = std::fs::remove_dir_all(&dir);
     let out = hopper(&["solve", "all", "--out", dir.to_str().unwrap()]);
     let stdout = String::from_utf8_lossy(&out.stdout);
-    assert!(out.status.success(), "{stdout}\n{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{stdout}\n{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     // the IPOPT-style iteration table
-    assert!(stdout.contains("iter    objective    inf_pr   inf_du lg(mu)  ||d||  lg(rg) alpha_du alpha_pr  ls"));
+    assert!(stdout.contains(
+        "iter    objective    inf_pr   inf_du lg(mu)  ||d||  lg(rg) alpha_du alpha_pr  ls"
+    ));
     for name in BUILTIN_TASKS {
         let json = dir.join(name).join("solution.json");
         let file = SolutionFile::read(&json).unwrap();
@@ -64,7 +70,18 @@ fn solve_rejects_what_it_cannot_do() {
         let out = hopper(&["solve", "vertical-hop", "--solver", "ipopt"]);
         assert!(String::from_utf8_lossy(&out.stderr).contains("--features ipopt"));
     }
-    let out = hopper(&["solve", "vertical-hop", "--max-iter", "2", "-q", "--out", std::env::temp_dir().join("hopper-maxiter").to_str().unwrap()]);
+    let out = hopper(&[
+        "solve",
+        "vertical-hop",
+        "--max-iter",
+        "2",
+        "-q",
+        "--out",
+        std::env::temp_dir()
+            .join("hopper-maxiter")
+            .to_str()
+            .unwrap(),
+    ]);
     assert_eq!(out.status.code(), Some(1), "an unconverged solve exits 1");
     assert!(String::from_utf8_lossy(&out.stdout).contains("max_iterations"));
 }

@@ -14,10 +14,23 @@ fn solve(task: &hopper::ocp::Task) -> SolveOutcome {
 }
 
 fn assert_converged(name: &str, o: &SolveOutcome) {
-    assert_eq!(o.result.status, SolveStatus::Converged, "{name}: {:?}", o.result.status);
+    assert_eq!(
+        o.result.status,
+        SolveStatus::Converged,
+        "{name}: {:?}",
+        o.result.status
+    );
     // PROBLEM.md §4, judged on the §2 form of every condition
-    assert!(o.residuals.max() <= 1e-8, "{name}: residuals {:?}", o.residuals);
-    assert!(o.result.dual_infeasibility <= 1e-6, "{name}: dual {}", o.result.dual_infeasibility);
+    assert!(
+        o.residuals.max() <= 1e-8,
+        "{name}: residuals {:?}",
+        o.residuals
+    );
+    assert!(
+        o.result.dual_infeasibility <= 1e-6,
+        "{name}: dual {}",
+        o.result.dual_infeasibility
+    );
     assert_eq!(o.file.solver.status, "converged");
     assert_eq!(o.file.x.len(), o.file.modes.len());
 }
@@ -32,7 +45,10 @@ fn every_task_converges_to_the_strict_tolerance() {
         if let Some(goal) = &task.goal {
             let last = o.file.x.last().unwrap();
             for &i in &goal.components {
-                assert!((last[i] - goal.state[i]).abs() <= 1e-8, "{name}: goal component {i}");
+                assert!(
+                    (last[i] - goal.state[i]).abs() <= 1e-8,
+                    "{name}: goal component {i}"
+                );
             }
         }
     }
@@ -68,8 +84,16 @@ fn hops_with_foot_clearance_and_unilateral_contact_converge_and_satisfy_both() {
             .iter()
             .map(|x| kinematics::foot(&p, &nalgebra::Vector4::new(x[0], x[1], x[2], x[3]))[1])
             .fold(f64::INFINITY, f64::min);
-        let most_pull = seed.file.lambda.iter().map(|l| l[1]).fold(f64::INFINITY, f64::min);
-        assert!(lowest_foot < -0.05 && most_pull < -100.0, "{name}: foot {lowest_foot}, λy {most_pull}");
+        let most_pull = seed
+            .file
+            .lambda
+            .iter()
+            .map(|l| l[1])
+            .fold(f64::INFINITY, f64::min);
+        assert!(
+            lowest_foot < -0.05 && most_pull < -100.0,
+            "{name}: foot {lowest_foot}, λy {most_pull}"
+        );
 
         let mut task = tasks::builtin(name).unwrap();
         task.options.foot_clearance = true;

@@ -58,17 +58,18 @@ fn player_page_is_self_contained_and_carries_the_leg_of_every_knot() {
         }
         assert!((data["t"][k].as_f64().unwrap() - 0.01 * k as f64).abs() < 1e-9);
     }
-    // Body weight (m1+m2)g = half a leg length (1 m); stance force λ_{k−1} at knot k.
+    // Body weight (m1+m2)g = a quarter of a leg length (0.5 m); stance force λ_{k−1} at
+    // knot k.
     let weight = data["weight"].as_f64().unwrap();
     assert!((weight - 2.0 * 9.81).abs() < 1e-12);
     let k = 5;
     let arrow_y = data["arrow"][k][1].as_f64().unwrap();
-    assert!((arrow_y - sol.lambda[k - 1][1] / weight * 1.0).abs() < 1e-5);
-    // The landing impulse (8 body weights) is clipped to 1.5 leg lengths.
+    assert!((arrow_y - sol.lambda[k - 1][1] / weight * 0.5).abs() < 1e-5);
+    // The landing impulse (8 body weights) is clipped to three body weights (1.5 m).
     let landing = 30;
     let a = &data["arrow"][landing];
     let len = a[0].as_f64().unwrap().hypot(a[1].as_f64().unwrap());
-    assert!((len - 3.0).abs() < 1e-5, "clipped arrow {len}");
+    assert!((len - 1.5).abs() < 1e-5, "clipped arrow {len}");
     assert_eq!(data["clipped"][landing], serde_json::Value::Bool(true));
     // Figure cursor geometry: four panels, inside the 900-px figure.
     let panels = data["panels"].as_array().unwrap();

@@ -253,14 +253,16 @@ fn report_initialises_every_player_without_console_errors() {
             solution: hop.clone(),
             replay: None,
             replay_deviation: None,
+            notes: Vec::new(),
         },
         ReportEntry {
             solution: flip.clone(),
             replay: Some(flip.clone()),
             replay_deviation: Some(0.0),
+            notes: Vec::new(),
         },
     ];
-    let index = write_report(&dir, &entries).unwrap();
+    let index = write_report(&dir, &entries, "").unwrap();
     let (dom, console) = dump(&browser, &index, 0.2, &dir.join("chromium"));
     assert!(console.is_empty(), "console output: {console:#?}");
     assert_eq!(dom.matches("data-ready=\"1\"").count(), 2);

@@ -21,6 +21,7 @@ fn report_holds_every_task_and_links_only_local_files_that_exist() {
     replay.solver.status = "simulated".into();
     replay.x[10][2] += 1e-9;
     let mut flip = back_flip();
+    flip.solver.status = "max_iterations".into();
     let mut options = std::collections::BTreeMap::new();
     options.insert("unilateral".to_string(), serde_json::Value::Bool(true));
     flip.options = Some(options);
@@ -29,26 +30,30 @@ fn report_holds_every_task_and_links_only_local_files_that_exist() {
             solution: dyn_sol,
             replay: Some(replay),
             replay_deviation: Some(1e-9),
+            notes: Vec::new(),
         },
         ReportEntry {
             solution: vertical_hop(),
             replay: None,
             replay_deviation: None,
+            notes: Vec::new(),
         },
         ReportEntry {
-            solution: flip,
+            solution: flip.clone(),
             replay: None,
             replay_deviation: None,
+            notes: Vec::new(),
         },
         // The same task twice gets its own directory.
         ReportEntry {
             solution: vertical_hop(),
             replay: None,
             replay_deviation: None,
+            notes: Vec::new(),
         },
     ];
     let dir = out_dir("report");
-    let index = write_report(&dir, &entries).unwrap();
+    let index = write_report(&dir, &entries, "made by <a test>").unwrap();
     assert_eq!(index, dir.join("index.html"));
     let html = std::fs::read_to_string(&index).unwrap();
     assert_self_contained(&html);
@@ -75,6 +80,9 @@ fn report_holds_every_task_and_links_only_local_files_that_exist() {
         "—",
         "hopper — results",
         "actuation: seed; h = 0.01 s; 100 knots; options: unilateral = true",
+        "<p class=\"note\">made by &lt;a test&gt;</p>",
+        // The status of a solve that did not converge is flagged.
+        "<td class=\"bad\">max_iterations</td>",
     ] {
         assert!(html.contains(needle), "report lacks {needle:?}");
     }
@@ -90,8 +98,24 @@ fn report_holds_every_task_and_links_only_local_files_that_exist() {
         assert!(dir.join(v).is_file(), "missing {v}");
         linked += 1;
     }
-    // 4 tasks × (player, gif, png, svg) + dynamics: compare PNG link and SVG image.
-    assert_eq!(linked, 4 * 4 + 2);
+    // 4 tasks × (player, gif, png, svg, solution) + dynamics: compare PNG link, SVG image
+    // and the replay's file.
+    assert_eq!(linked, 4 * 5 + 3);
+    // The data files are the solutions themselves.
+    let written = hopper::io::SolutionFile::read(&dir.join("back-flip/solution.json")).unwrap();
+    // (serde_json's default parser may be one ulp off on some numbers.)
+    assert!(written.task == flip.task && written.modes == flip.modes);
+    assert!(written.solver == flip.solver && written.options == flip.options);
+    let gap = written
+        .x
+        .iter()
+        .flatten()
+        .zip(flip.x.iter().flatten())
+        .map(|(a, b)| (a - b).abs())
+        .fold(0.0, f64::max);
+    assert!(gap < 1e-14, "x differs by {gap}");
+    let replayed = hopper::io::SolutionFile::read(&dir.join("dynamics/simulation.json")).unwrap();
+    assert_eq!(replayed.solver.status, "simulated");
     for sub in ["dynamics", "vertical-hop", "back-flip", "vertical-hop-2"] {
         for f in [
             "trajectory.svg",
@@ -115,6 +139,89 @@ fn report_holds_every_task_and_links_only_local_files_that_exist() {
 #[test]
 fn an_empty_report_is_still_a_page() {
     let dir = out_dir("report_empty");
-    let index = write_report(&dir, &[]).unwrap();
+    let index = write_report(&dir, &[], "").unwrap();
     assert!(std::fs::read_to_string(index).unwrap().contains("No tasks"));
+}
+
+/// The cells of the summary-table row of `task` (the first table of the page).
+fn summary_cells(html: &str, task: &str) -> Vec<String> {
+    let table = &html[..html.find("</table>").unwrap()];
+    let row_start = table
+        .find(&format!(">{task}</a></td>"))
+        .unwrap_or_else(|| panic!("no summary row for {task}"));
+    let row = &table[row_start..table[row_start..].find("</tr>").unwrap() + row_start];
+    row.split("<td")
+        .skip(1)
+        .map(|c| c.split("</td>").next().unwrap().to_string())
+        .collect()
+}
+
+#[test]
+fn signs_of_an_unphysical_motion_are_measured_and_flagged() {
+    // A hop whose leg dips below the ground in flight and whose ground pulls in stance.
+    let mut sol = vertical_hop();
+    let sink = 0.6; // more than the 0.2 m apex: the flight foot goes below y = 0
+    for (x, m) in sol.x.iter_mut().zip(&sol.modes) {
+        if *m == hopper::io::ModeName::Flight {
+            x[1] -= sink;
+        }
+    }
+    sol.lambda[35][1] = -321.5;
+    // Independently of the crate: the lowest of foot, knee and hip over the flight knots.
+    let (mut lowest, mut which) = (f64::INFINITY, "");
+    for k in (0..sol.num_knots()).filter(|&k| sol.modes[k] == hopper::io::ModeName::Flight) {
+        let [foot, knee, hip, _] = plot_support::leg(&sol, k);
+        for (p, name) in [(foot, "foot"), (knee, "knee"), (hip, "hip")] {
+            if p[1] < lowest {
+                (lowest, which) = (p[1], name);
+            }
+        }
+    }
+    assert!(lowest < 0.0 && which == "foot");
+    let clean = vertical_hop();
+    let entries = vec![
+        ReportEntry {
+            solution: sol.clone(),
+            replay: None,
+            replay_deviation: None,
+            notes: vec!["The simulator could not replay <this>.".into()],
+        },
+        ReportEntry {
+            solution: {
+                let mut c = clean.clone();
+                c.task = "clean-hop".into();
+                c
+            },
+            replay: None,
+            replay_deviation: None,
+            notes: Vec::new(),
+        },
+    ];
+    let dir = out_dir("report_physicality");
+    let html = std::fs::read_to_string(write_report(&dir, &entries, "").unwrap()).unwrap();
+    let cells = summary_cells(&html, "vertical-hop");
+    let n = cells.len();
+    assert_eq!(n, 9, "{cells:?}");
+    let shown: f64 = cells[n - 2]
+        .trim_start_matches(" class=\"warn\">")
+        .split(' ')
+        .next()
+        .unwrap()
+        .parse()
+        .unwrap();
+    assert!(cells[n - 2].starts_with(" class=\"warn\">"), "{cells:?}");
+    assert!(cells[n - 2].ends_with("(foot)"), "{cells:?}");
+    assert!(
+        (shown - lowest).abs() < 1e-3 * lowest.abs(),
+        "{shown} vs {lowest}"
+    );
+    assert_eq!(cells[n - 1], " class=\"warn\">-321.5");
+    // The clean hop: its flight foot is lifted, its ground pushes; nothing is flagged.
+    let cells = summary_cells(&html, "clean-hop");
+    assert!(!cells[n - 2].contains("warn") && !cells[n - 1].contains("warn"));
+    assert!(cells[n - 2].starts_with('>') && cells[n - 1].starts_with('>'));
+    assert!(!cells[n - 2][1..].starts_with('-') && !cells[n - 1][1..].starts_with('-'));
+    // Notes are shown, escaped, in their task's section only.
+    assert_eq!(html.matches("class=\"remark\"").count(), 1);
+    assert!(html.contains("The simulator could not replay &lt;this&gt;."));
 }

@@ -1,5 +1,8 @@
 //! Command-line interface (clap derive). Each subcommand lives in its own file.
 
+mod animate;
+mod plot;
+mod report;
 mod simulate;
 mod solve;
 mod tasks;
@@ -34,6 +37,12 @@ pub enum Command {
     Simulate(simulate::SimulateArgs),
     /// Re-check a solution file: residuals, cost and the simulator replay of its controls.
     Verify(verify::VerifyArgs),
+    /// Draw the figures of a solution file (time series; solver vs simulator replay).
+    Plot(plot::PlotArgs),
+    /// Animate a solution file: an animated GIF and an interactive HTML player.
+    Animate(animate::AnimateArgs),
+    /// Solve all five tasks, replay them through the simulator, write an HTML report.
+    Report(report::ReportArgs),
 }
 
 /// Where results go by default.
@@ -49,6 +58,9 @@ pub fn main() -> ExitCode {
         Command::Solve(args) => solve::run(&args),
         Command::Simulate(args) => simulate::run(&args),
         Command::Verify(args) => verify::run(&args),
+        Command::Plot(args) => plot::run(&args),
+        Command::Animate(args) => animate::run(&args),
+        Command::Report(args) => report::run(&args),
     };
     match outcome {
         Ok(code) => code,

@@ -71,6 +71,13 @@ pub struct SolveArgs {
     /// `--ipopt-option linear_solver=mumps`. Only with `--solver ipopt`.
     #[arg(long = "ipopt-option", value_name = "NAME=VALUE")]
     pub ipopt_options: Vec<String>,
+    /// Also draw the figures next to each solution file (as `hopper plot` does).
+    #[arg(long)]
+    pub plot: bool,
+    /// Also write animation.gif and animation.html next to each solution file (as
+    /// `hopper animate` does, with its default GIF options).
+    #[arg(long)]
+    pub animate: bool,
 }
 
 impl SolveArgs {
@@ -174,6 +181,17 @@ pub fn run(args: &SolveArgs) -> anyhow::Result<ExitCode> {
         write_trajectory_csv(&outcome.file, &dir.join("trajectory.csv"))?;
         print_summary(task, &outcome);
         println!("wrote {} and trajectory.csv", json.display());
+        let mut drawn = Vec::new();
+        if args.plot {
+            drawn.extend(super::plot::write_plots(&outcome.file, &dir, true)?);
+        }
+        if args.animate {
+            let gif = hopper::plot::animation_gif::GifOptions::default();
+            drawn.extend(super::animate::write_animations(&outcome.file, &dir, &gif)?);
+        }
+        for path in drawn {
+            println!("wrote {}", path.display());
+        }
         all_converged &= outcome.result.status == SolveStatus::Converged;
     }
     Ok(if all_converged {

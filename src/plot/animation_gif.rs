@@ -1,7 +1,13 @@
 //! The leg as an animated GIF: both links to scale with equal axis units, foot, knee and hip,
-//! the ground, the contact force as an arrow (one body weight = half a leg length), the centre
-//! of mass trace and a time stamp.
+//! the ground, the contact force as an arrow (one body weight = a quarter of a leg length),
+//! the centre-of-mass trace, the time, mode and foot height.
+//!
+//! Frames are drawn with plotters into one RGB buffer and encoded with the `gif` crate: each
+//! frame stores only the rectangle that changed since the previous one, with its own delay,
+//! so that the frames around take-off and landing can be shown without changing the timing.
 
+use std::fs::File;
+use std::io::BufWriter;
 use std::path::{Path, PathBuf};
 
 use plotters::coord::Shift;
@@ -14,19 +20,23 @@ use crate::plot::font::{self, FAMILY};
 use crate::plot::kinematics::Point;
 use crate::plot::markup::num;
 use crate::plot::panels::ensure_parent;
-use crate::plot::scene::Scene;
+use crate::plot::scene::{Scene, Support};
 use crate::plot::series::checked;
 use crate::plot::style::{FAINT, INK, LINK1, LINK2, ORANGE, RED, TICK_SIZE};
 
 /// File name that the report uses for the GIF.
 pub const GIF_FILE: &str = "animation.gif";
 
+/// How long the last frame is held before the animation loops, ms.
+pub const END_HOLD_MS: u32 = 1000;
+
 /// How to render the GIF.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct GifOptions {
     /// Image width, px (160 ..= 1600). The height follows from the scene's aspect ratio.
     pub width: u32,
-    /// Knots per frame (≥ 1): frames show knots 0, s, 2s, … and always the last knot.
+    /// Knots per frame (≥ 1): frames show knots 0, s, 2s, …, the knots on either side of
+    /// every change of contact mode (take-off and landing) and the last knot.
     pub frame_stride: usize,
     /// Playback speed relative to real time (> 0; 0.5 = half speed).
     pub speed: f64,
@@ -80,17 +90,41 @@ pub struct GifAnimation {
     pub height: u32,
     /// Knot shown by each frame, in order.
     pub frame_knots: Vec<usize>,
-    /// Delay between frames as stored in the GIF, ms (a multiple of 10).
-    pub frame_delay_ms: u32,
+    /// How long each frame is shown, ms, as stored in the GIF (multiples of 10, at least
+    /// 20, since browsers slow down shorter delays): the time to the next frame's knot at
+    /// the chosen speed, rounded so that the rounding errors do not add up; the last frame
+    /// is held [`END_HOLD_MS`].
+    pub frame_delays_ms: Vec<u32>,
 }
 
-/// The knots that frames show: `0, s, 2s, …` and the last knot `n − 1`.
-fn frame_knots(n: usize, stride: usize) -> Vec<usize> {
+/// The knots that frames show: `0, s, 2s, …`, the knots around every mode change
+/// (`k − 1`, `k` and `k + 1` where `modes[k] ≠ modes[k − 1]`: the last knot of a phase, the
+/// first of the next and, after a landing, the step after the impact) and the last knot
+/// `n − 1`, ascending.
+fn frame_knots<M: PartialEq>(modes: &[M], stride: usize) -> Vec<usize> {
+    let n = modes.len();
     let mut ks: Vec<usize> = (0..n).step_by(stride).collect();
-    if ks.last() != Some(&(n - 1)) {
-        ks.push(n - 1);
+    for k in 1..n {
+        if modes[k] != modes[k - 1] {
+            ks.extend([k - 1, k, (k + 1).min(n - 1)]);
+        }
     }
+    ks.push(n.saturating_sub(1));
+    ks.sort_unstable();
+    ks.dedup();
     ks
+}
+
+/// Frame delays (ms, multiples of 10, ≥ 20) for frames at `knots`: frame i is shown until
+/// the time of knot i+1 at `speed`, rounded to 10 ms on the cumulative clock.
+fn frame_delays(knots: &[usize], h: f64, speed: f64) -> Vec<u32> {
+    let cs = |k: usize| (k as f64 * h / speed * 100.0).round();
+    let mut out: Vec<u32> = knots
+        .windows(2)
+        .map(|w| ((cs(w[1]) - cs(w[0])).clamp(2.0, 1000.0) as u32) * 10)
+        .collect();
+    out.push(END_HOLD_MS);
+    out
 }
 
 /// Maps world coordinates (m, y up) to pixels (y down) with one scale for both axes.
@@ -113,10 +147,39 @@ impl PixelMap {
 /// Height of the text strip above the scene, px.
 const HEADER: u32 = 46;
 
+/// The smallest rectangle `(left, top, width, height)` in which `a` and `b` (RGB rows of
+/// `width` px) differ, or a 1 × 1 rectangle at the origin if they are equal.
+fn changed_rect(a: &[u8], b: &[u8], width: usize) -> (usize, usize, usize, usize) {
+    let row = 3 * width;
+    let height = a.len() / row.max(1);
+    let (mut x0, mut x1, mut y0, mut y1) = (width, 0, height, 0);
+    for y in 0..height {
+        let (ra, rb) = (&a[y * row..(y + 1) * row], &b[y * row..(y + 1) * row]);
+        if ra == rb {
+            continue;
+        }
+        let first = (0..width).find(|&x| ra[3 * x..3 * x + 3] != rb[3 * x..3 * x + 3]);
+        let last = (0..width)
+            .rev()
+            .find(|&x| ra[3 * x..3 * x + 3] != rb[3 * x..3 * x + 3]);
+        if let (Some(f), Some(l)) = (first, last) {
+            x0 = x0.min(f);
+            x1 = x1.max(l);
+            y0 = y0.min(y);
+            y1 = y1.max(y);
+        }
+    }
+    if x0 > x1 {
+        (0, 0, 1, 1)
+    } else {
+        (x0, y0, x1 - x0 + 1, y1 - y0 + 1)
+    }
+}
+
 /// Writes the animation of `sol` to `path` (creating its directory) and returns what it
 /// wrote. The scene is drawn to scale (equal metres per pixel on both axes), the view box
 /// holding every frame; stance frames draw the foot as a red square, flight frames as a
-/// black dot.
+/// black dot. The GIF loops forever.
 ///
 /// # Errors
 /// [`PlotError::Option`] for out-of-range options, [`PlotError::Solution`] if `sol` is
@@ -143,24 +206,59 @@ pub fn write_animation_gif(
         y0: f64::from(HEADER) + 0.5 * (f64::from(scene_h) + dy * scale),
         view: scene.view,
     };
-    let knots = frame_knots(scene.frames.len(), options.frame_stride);
-    let delay_ms = (options.frame_stride as f64 * sol.params.h / options.speed * 1000.0)
-        .round()
-        .clamp(20.0, 10_000.0) as u32;
-    let stored_delay = delay_ms.div_ceil(10).max(2) * 10;
-    let root = BitMapBackend::gif(path, (width, height), stored_delay)
-        .map_err(|e| PlotError::draw(path, e))?
-        .into_drawing_area();
-    for &k in &knots {
-        draw_frame(&root, &scene, &map, sol, k).map_err(|e| PlotError::draw(path, e))?;
-        root.present().map_err(|e| PlotError::draw(path, e))?;
+    let knots = frame_knots(&sol.modes, options.frame_stride);
+    let delays = frame_delays(&knots, sol.params.h, options.speed);
+    let draw_err = |e: &dyn std::fmt::Display| PlotError::draw(path, e);
+    let (w16, h16) = (
+        u16::try_from(width).map_err(|e| draw_err(&e))?,
+        u16::try_from(height).map_err(|e| draw_err(&e))?,
+    );
+    let file = File::create(path).map_err(|source| crate::io::IoError::Write {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    let mut encoder =
+        gif::Encoder::new(BufWriter::new(file), w16, h16, &[]).map_err(|e| draw_err(&e))?;
+    encoder
+        .set_repeat(gif::Repeat::Infinite)
+        .map_err(|e| draw_err(&e))?;
+    let len = 3 * width as usize * height as usize;
+    let mut current = vec![0u8; len];
+    let mut previous = vec![0u8; len];
+    let mut patch = Vec::with_capacity(len);
+    for (i, (&k, &delay)) in knots.iter().zip(&delays).enumerate() {
+        {
+            let root =
+                BitMapBackend::with_buffer(&mut current, (width, height)).into_drawing_area();
+            draw_frame(&root, &scene, &map, sol, k).map_err(|e| draw_err(&e))?;
+            root.present().map_err(|e| draw_err(&e))?;
+        }
+        let (left, top, pw, ph) = if i == 0 {
+            (0, 0, width as usize, height as usize)
+        } else {
+            changed_rect(&previous, &current, width as usize)
+        };
+        patch.clear();
+        for y in top..top + ph {
+            let row = 3 * (y * width as usize + left);
+            patch.extend_from_slice(&current[row..row + 3 * pw]);
+        }
+        // The rectangle lies inside the u16-sized image, so its coordinates fit in u16.
+        let mut frame = gif::Frame::from_rgb_speed(pw as u16, ph as u16, &patch, 10);
+        frame.left = left as u16;
+        frame.top = top as u16;
+        frame.delay = (delay / 10) as u16;
+        frame.dispose = gif::DisposalMethod::Keep;
+        encoder.write_frame(&frame).map_err(|e| draw_err(&e))?;
+        std::mem::swap(&mut current, &mut previous);
     }
+    drop(encoder);
     Ok(GifAnimation {
         path: path.to_path_buf(),
         width,
         height,
         frame_knots: knots,
-        frame_delay_ms: stored_delay,
+        frame_delays_ms: delays,
     })
 }
 
@@ -173,30 +271,33 @@ fn draw_frame<DB: DrawingBackend>(
 ) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
     let (w, h) = root.dim_in_pixel();
     root.fill(&WHITE)?;
-    // Ground: a shaded strip below y = 0 with hatching and its surface line.
+    // Ground: a shaded, hatched strip on the support side of y = 0, and its surface line.
     let (_, gy) = map.px([0.0, 0.0]);
-    let ground = RGBColor(232, 226, 214);
-    root.draw(&Rectangle::new(
-        [(0, gy), (w as i32, h as i32)],
-        ground.filled(),
-    ))?;
-    // 45° hatching, each line clipped to the strip by hand.
     let (wi, hi) = (w as i32, h as i32);
-    let depth = hi - gy;
-    for x in (-depth..wi).step_by(14) {
-        let start = if x < 0 { (0, hi + x) } else { (x, hi) };
-        let end = if x + depth > wi {
-            (wi, gy + (x + depth - wi))
-        } else {
-            (x + depth, gy)
-        };
-        root.draw(&PathElement::new(
-            vec![start, end],
-            RGBColor(200, 190, 170).stroke_width(1),
-        ))?;
+    let (top, bottom) = match scene.support {
+        Support::Below => (gy, hi),
+        Support::Above => (HEADER as i32, gy),
+    };
+    let ground = RGBColor(232, 226, 214);
+    root.draw(&Rectangle::new([(0, top), (wi, bottom)], ground.filled()))?;
+    // 45° hatching, each line clipped to the strip by hand.
+    let depth = bottom - top;
+    if depth > 0 {
+        for x in (-depth..wi).step_by(14) {
+            let start = if x < 0 { (0, bottom + x) } else { (x, bottom) };
+            let end = if x + depth > wi {
+                (wi, top + (x + depth - wi))
+            } else {
+                (x + depth, top)
+            };
+            root.draw(&PathElement::new(
+                vec![start, end],
+                RGBColor(200, 190, 170).stroke_width(1),
+            ))?;
+        }
     }
     root.draw(&PathElement::new(
-        vec![(0, gy), (w as i32, gy)],
+        vec![(0, gy), (wi, gy)],
         INK.stroke_width(2),
     ))?;
     // Centre-of-mass trace: whole motion faint, the past darker.
@@ -276,7 +377,12 @@ fn draw_frame<DB: DrawingBackend>(
     let right = font.pos(Pos::new(HPos::Right, VPos::Top));
     let mode = if frame.stance { "stance" } else { "flight" };
     root.draw(&Text::new(
-        format!("t = {:.2} s   {mode}", frame.t),
+        format!(
+            "t = {:.2} s   {mode}   foot y = {:.3} m",
+            frame.t,
+            // Rounded first, so that a foot on the ground shows no minus sign.
+            (frame.pts.foot[1] * 1e3).round() / 1e3 + 0.0
+        ),
         (8, 6),
         left.clone(),
     ))?;
@@ -287,11 +393,13 @@ fn draw_frame<DB: DrawingBackend>(
         0.0
     };
     let clip_note = if clipped { " (arrow clipped)" } else { "" };
-    root.draw(&Text::new(
-        format!("|λ| = {} N = {:.2} mg{clip_note}", num(f), in_weights),
-        (8, 25),
-        left,
-    ))?;
+    // Below a micronewton the force is the solver's round-off of a zero (flight steps).
+    let force_text = if f < 1e-6 {
+        "|λ| < 1e-6 N".to_string()
+    } else {
+        format!("|λ| = {} N = {in_weights:.2} mg{clip_note}", num(f))
+    };
+    root.draw(&Text::new(force_text, (8, 25), left))?;
     root.draw(&Text::new(sol.task.clone(), (w as i32 - 8, 6), right))?;
     let bar_m = 0.5;
     let bar_px = (bar_m * map.scale).round() as i32;
@@ -323,10 +431,36 @@ mod tests {
     use super::*;
 
     #[test]
-    fn frames_start_at_zero_and_end_at_the_last_knot() {
-        assert_eq!(frame_knots(10, 4), vec![0, 4, 8, 9]);
-        assert_eq!(frame_knots(9, 4), vec![0, 4, 8]);
-        assert_eq!(frame_knots(3, 1), vec![0, 1, 2]);
+    fn frames_start_at_zero_end_at_the_last_knot_and_hold_mode_changes() {
+        assert_eq!(frame_knots(&[0; 10], 4), vec![0, 4, 8, 9]);
+        assert_eq!(frame_knots(&[0; 9], 4), vec![0, 4, 8]);
+        assert_eq!(frame_knots(&[0; 3], 1), vec![0, 1, 2]);
+        // Mode changes at knots 3 and 7: knots 2, 3, 4 and 6, 7, 8 join the stride.
+        let modes = [0, 0, 0, 1, 1, 1, 1, 0, 0, 0, 0];
+        assert_eq!(frame_knots(&modes, 5), vec![0, 2, 3, 4, 5, 6, 7, 8, 10]);
+        // A change at the last knot adds no knot past the end.
+        assert_eq!(frame_knots(&[0, 0, 1], 5), vec![0, 1, 2]);
+    }
+
+    #[test]
+    fn delays_follow_the_knot_clock_without_drift() {
+        // h = 0.01 s at 1/3 speed: 3 cs per knot would be 3.33 ms... rounded on the clock.
+        let d = frame_delays(&[0, 1, 2, 3, 6], 0.01, 0.3);
+        // Clock: 0, 3.33, 6.67, 10, 20 cs -> 0, 3, 7, 10, 20.
+        assert_eq!(d, vec![30, 40, 30, 100, END_HOLD_MS]);
+        // Never below 20 ms.
+        assert_eq!(frame_delays(&[0, 1], 0.01, 10.0), vec![20, END_HOLD_MS]);
+    }
+
+    #[test]
+    fn changed_rect_is_the_bounding_box_of_differences() {
+        let (w, h) = (5, 4);
+        let a = vec![0u8; 3 * w * h];
+        let mut b = a.clone();
+        b[3 * (w + 1)] = 9; // (1, 1)
+        b[3 * (2 * w + 3) + 2] = 9; // (3, 2)
+        assert_eq!(changed_rect(&a, &b, w), (1, 1, 3, 2));
+        assert_eq!(changed_rect(&a, &a, w), (0, 0, 1, 1));
     }
 
     #[test]

@@ -12,7 +12,7 @@ use crate::plot::figures::render_trajectory_svg;
 use crate::plot::kinematics::Point;
 use crate::plot::markup::{escape_html, headline, json_for_script};
 use crate::plot::panels::PanelGeometry;
-use crate::plot::scene::Scene;
+use crate::plot::scene::{Scene, Support};
 use crate::plot::series::checked;
 
 /// File name that the report uses for the player page.
@@ -113,6 +113,11 @@ pub(crate) fn player_fragment(
         .map(|f| format!("{},{}", r6(f.pts.com[0]), r6(f.pts.com[1])))
         .collect();
     let svg_fig = strip_xml_prolog(&figure.svg);
+    let gh = 10.0 * (y1 - y0) + y0.abs().max(y1.abs());
+    let gy = match scene.support {
+        Support::Below => 0.0,
+        Support::Above => -gh,
+    };
     let n = frames.len();
     let speeds = [0.1, 0.25, 0.5, 1.0, 2.0]
         .iter()
@@ -126,7 +131,7 @@ pub(crate) fn player_fragment(
 <div class="hp-stage">
 <svg class="hp-leg" xmlns="http://www.w3.org/2000/svg" viewBox="{vx} {vy} {vw} {vh}" width="440" height="{ph}" role="img" aria-label="animation of the leg, {task}">
 <defs><marker id="hp-arrow-{index}" markerUnits="userSpaceOnUse" markerWidth="{head}" markerHeight="{head}" viewBox="0 0 10 10" refX="8" refY="5" orient="auto"><path d="M0,0 L10,5 L0,10 z" fill="#ff7f0e"/></marker></defs>
-<rect class="hp-ground" x="{gx0}" y="0" width="{gw}" height="{gh}"/>
+<rect class="hp-ground" x="{gx0}" y="{gy}" width="{gw}" height="{gh}"/>
 <line class="hp-surface" x1="{gx0}" y1="0" x2="{gx1}" y2="0"/>
 <g transform="scale(1,-1)">
 <polyline class="hp-trace-all" points="{trace_all}"/>
@@ -142,7 +147,7 @@ pub(crate) fn player_fragment(
 </svg>
 <div class="hp-readout"></div>
 <div class="hp-controls"><button type="button" class="hp-play">Play</button><input type="range" class="hp-slider" min="0" max="{last}" step="1" value="0" aria-label="knot"><label>speed <select class="hp-speed">{speeds}</select></label></div>
-<div class="hp-readout-note">arrow: contact force on the foot, one body weight (m1+m2)g = half a leg length (l1+l2)/2; orange: centre-of-mass trace; red foot: stance</div>
+<div class="hp-readout-note">arrow: contact force on the foot, one body weight (m1+m2)g = a quarter of the leg length (l1+l2)/4, clipped at three; orange: centre-of-mass trace; red foot: stance</div>
 </div>
 <div class="hp-figure">{svg_fig}</div>
 <script type="application/json" class="hp-data">{json}</script>
@@ -152,7 +157,10 @@ pub(crate) fn player_fragment(
         vw = r6(x1 - x0),
         vh = r6(y1 - y0),
         ph = ((440.0 * (y1 - y0) / (x1 - x0)).round() as i64).clamp(150, 900),
-        gh = r6((-y0).max(0.0) + 10.0 * (y1 - y0)),
+        // The ground strip reaches well past the view box on the support side (SVG y is
+        // −world y).
+        gh = r6(gh),
+        gy = r6(gy),
         gx0 = r6(x0 - 10.0 * (x1 - x0)),
         gx1 = r6(x1 + 10.0 * (x1 - x0)),
         gw = r6(21.0 * (x1 - x0)),

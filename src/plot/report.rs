@@ -1,7 +1,8 @@
 //! The HTML report: per task its interactive animation beside its figures, a row of facts
 //! and, where a simulator replay is given, the solver-vs-simulator figure — the paper's
 //! Results section, reproduced from solution files. Everything is written under one
-//! directory and referenced by relative paths; nothing on the network.
+//! directory and referenced by relative paths, with the solution files themselves; nothing
+//! on the network. ([`crate::report`] is the job that solves the tasks and calls this.)
 
 use std::collections::BTreeSet;
 use std::path::{Path, PathBuf};
@@ -14,7 +15,9 @@ use crate::plot::animation_html::{
 };
 use crate::plot::compare::{COMPARE_STEM, write_solver_vs_simulator};
 use crate::plot::figures::{TRAJECTORY_STEM, write_figures};
+use crate::plot::kinematics::leg_points;
 use crate::plot::markup::{escape_html, num, slug};
+use crate::plot::series::checked;
 
 /// One task of the report.
 #[derive(Debug, Clone)]
@@ -23,28 +26,81 @@ pub struct ReportEntry {
     pub solution: SolutionFile,
     /// The simulator's replay of the solution's controls (same knots), if run.
     pub replay: Option<SolutionFile>,
-    /// Largest |solver − replay| over the generalized coordinates q of every knot, m or rad,
+    /// Largest |solver − replay| over every knot and state component (m, rad, m/s, rad/s),
     /// if a replay was run.
     pub replay_deviation: Option<f64>,
+    /// Remarks shown in the task's section as plain text (a failed replay, a solve that did
+    /// not converge, …).
+    pub notes: Vec<String>,
 }
 
 /// File name of the report page.
 pub const REPORT_FILE: &str = "index.html";
+/// File name of each task's solution file in its report directory.
+pub const SOLUTION_FILE: &str = "solution.json";
+/// File name of each task's simulator replay in its report directory (when there is one).
+pub const REPLAY_FILE: &str = "simulation.json";
+
+/// The two facts of PROBLEM.md §6 that show whether a motion is physical.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Physicality {
+    /// Lowest point of the leg over the flight knots, m, and which point it is (`foot`,
+    /// `knee` or `hip`; the links are straight, so the lowest point is one of their ends),
+    /// `None` without flight knots. Negative means the leg passes below the ground.
+    lowest_in_flight: Option<(f64, &'static str)>,
+    /// Smallest λy over the steps into stance knots, N (`None` without such steps);
+    /// negative means the ground pulls the foot down.
+    min_stance_lambda_y: Option<f64>,
+}
+
+fn physicality(sol: &SolutionFile) -> Physicality {
+    let lowest_in_flight = sol
+        .x
+        .iter()
+        .zip(&sol.modes)
+        .filter(|(_, m)| **m == crate::io::ModeName::Flight)
+        .flat_map(|(x, _)| {
+            let p = leg_points(&sol.params, &x[..4]);
+            [(p.foot[1], "foot"), (p.knee[1], "knee"), (p.hip[1], "hip")]
+        })
+        .reduce(|a, b| if b.0 < a.0 { b } else { a });
+    let min_stance_lambda_y = sol
+        .lambda
+        .iter()
+        .zip(&sol.modes[1..])
+        .filter(|(_, m)| **m == crate::io::ModeName::Stance)
+        .map(|(l, _)| l[1])
+        .reduce(f64::min);
+    Physicality {
+        lowest_in_flight,
+        min_stance_lambda_y,
+    }
+}
 
 /// Writes `dir/index.html` and, per entry, a directory `dir/<task>/` (task name made
-/// file-safe, suffixed `-2`, `-3`, … if repeated) holding `trajectory.svg`/`.png`,
-/// `animation.gif`, `animation.html` and, with a replay, `solver_vs_simulator.svg`/`.png`.
-/// Returns the path of `index.html`.
+/// file-safe, suffixed `-2`, `-3`, … if repeated) holding `solution.json`,
+/// `trajectory.svg`/`.png`, `animation.gif`, `animation.html` and, with a replay,
+/// `simulation.json` and `solver_vs_simulator.svg`/`.png`. Returns the path of `index.html`.
 ///
-/// The page holds one section per entry in the given order: a facts table (status,
-/// iterations, cost, max constraint violation, dual infeasibility, solve time, replay
-/// deviation), the interactive player with the figure beside it, and the comparison figure.
+/// The page opens with a summary table of every entry (status, iterations, cost, max
+/// constraint violation, dual infeasibility, solve time, replay deviation, the height of the
+/// leg's lowest point in flight and the smallest λy in stance — PROBLEM.md §6's two signs of
+/// an unphysical motion), then holds one section per entry in the given order: its facts, the
+/// interactive player with the figure beside it, its notes and the comparison figure.
+/// `note` is shown as plain text under the introduction (what produced the report); an
+/// empty `note` shows nothing.
 ///
 /// # Errors
 /// [`PlotError::Solution`] if a solution or replay is invalid, [`PlotError::Mismatch`] if a
 /// replay does not match its solution's knots, [`PlotError::Write`] / [`PlotError::Draw`] if
 /// an output cannot be written.
-pub fn write_report(dir: &Path, entries: &[ReportEntry]) -> Result<PathBuf, PlotError> {
+pub fn write_report(dir: &Path, entries: &[ReportEntry], note: &str) -> Result<PathBuf, PlotError> {
+    for entry in entries {
+        checked(&entry.solution, "solution")?;
+        if let Some(replay) = &entry.replay {
+            checked(replay, "replay")?;
+        }
+    }
     let mut used = BTreeSet::new();
     let mut sections = String::new();
     let mut summary = String::new();
@@ -58,11 +114,13 @@ pub fn write_report(dir: &Path, entries: &[ReportEntry]) -> Result<PathBuf, Plot
             sub = format!("{base}-{n}");
         }
         let out = dir.join(&sub);
+        sol.write(&out.join(SOLUTION_FILE))?;
         write_figures(sol, &out)?;
         write_animation_gif(sol, &out.join(GIF_FILE), &GifOptions::default())?;
         write_animation_html(sol, &out.join(HTML_FILE))?;
         if let Some(replay) = &entry.replay {
             write_solver_vs_simulator(sol, replay, &out)?;
+            replay.write(&out.join(REPLAY_FILE))?;
         }
         summary.push_str(&summary_row(entry, &sub));
         sections.push_str(&section(entry, &sub, i)?);
@@ -71,17 +129,20 @@ pub fn write_report(dir: &Path, entries: &[ReportEntry]) -> Result<PathBuf, Plot
         "<p>No tasks.</p>".to_string()
     } else {
         format!(
-            "<table class=\"facts\">\n<thead><tr><th>task</th><th>status</th><th>iterations</th>\
-             <th>cost</th><th>max constraint violation</th><th>dual infeasibility</th>\
-             <th>solve time [s]</th><th>replay deviation [m or rad]</th></tr></thead>\n\
+            "<table class=\"facts\">\n<thead><tr><th>task</th>{FACT_HEADERS}</tr></thead>\n\
              <tbody>\n{summary}</tbody>\n</table>\n{sections}"
         )
+    };
+    let note = if note.is_empty() {
+        String::new()
+    } else {
+        format!("<p class=\"note\">{}</p>\n", escape_html(note))
     };
     let page = format!(
         "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n\
          <meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n\
          <title>hopper — results</title>\n<style>\n{REPORT_CSS}{PLAYER_CSS}</style>\n</head>\n\
-         <body>\n<h1>hopper — results</h1>\n{INTRO}\n{body}\n<script>\n{PLAYER_JS}</script>\n\
+         <body>\n<h1>hopper — results</h1>\n{INTRO}\n{note}{body}\n<script>\n{PLAYER_JS}</script>\n\
          </body>\n</html>\n"
     );
     let path = dir.join(REPORT_FILE);
@@ -96,12 +157,22 @@ padding-top: 16px; }\n\
 table.facts { border-collapse: collapse; font-size: 14px; margin: 8px 0; }\n\
 table.facts th, table.facts td { border: 1px solid #ccc; padding: 3px 8px; text-align: right; }\n\
 table.facts th { background: #eee; } table.facts td:first-child { text-align: left; }\n\
-.links, .setup { font-size: 14px; } figure { margin: 12px 0; } figure img { max-width: 900px; width: 100%; }\n";
+table.facts td.bad { background: #f6d5d5; color: #8a1010; font-weight: bold; }\n\
+table.facts td.warn { background: #fbeccf; }\n\
+.links, .setup, .note { font-size: 14px; } p.remark { background: #fbeccf; padding: 4px 8px; }\n\
+figure { margin: 12px 0; } figure img { max-width: 900px; width: 100%; }\n";
 
 const INTRO: &str = "<p>Trajectories of the planar two-link hopper (PROBLEM.md): for each task \
 the optimized motion, drawn to scale, beside its time series (stance phases shaded, the \
 reference dashed), and the solver's figures of merit. Where the simulator replayed the \
-optimized controls, its trajectory is overlaid on the solver's (the paper's Fig. 3).</p>";
+optimized controls, its trajectory is overlaid on the solver's (the paper's Fig. 3).</p>\n\
+<p>The last two columns are the signs of an unphysical motion (PROBLEM.md §6), shaded where \
+they show: a leg that passes below the ground in flight (negative height of its lowest point, \
+which is named) and a ground that pulls the foot down in stance (negative λy). The paper's \
+formulation allows both; <code>--foot-clearance --unilateral</code> forbid a foot below the \
+ground and a pulling ground (the knee and hip are not kept above it). The replay deviation is \
+the largest difference of any state component (m, rad, m/s, rad/s) between the solution and \
+the simulator's replay of its controls. A status other than converged is shaded red.</p>";
 
 /// A one-line description of the paper's tasks (PROBLEM.md §5).
 fn describe(task: &str) -> &'static str {
@@ -124,22 +195,60 @@ fn opt(v: Option<f64>) -> String {
     v.map(num).unwrap_or_else(|| "—".into())
 }
 
+/// A table cell, with class `bad` / `warn` when flagged.
+fn cell(text: &str, class: Option<&str>) -> String {
+    match class {
+        Some(c) => format!("<td class=\"{c}\">{text}</td>"),
+        None => format!("<td>{text}</td>"),
+    }
+}
+
+/// The cells that the summary row and a section's facts share: status, iterations, cost,
+/// max constraint violation, dual infeasibility, solve time, replay deviation, lowest point
+/// in flight, smallest λy in stance.
+fn fact_cells(entry: &ReportEntry) -> String {
+    let sol = &entry.solution;
+    let s = &sol.solver;
+    let phys = physicality(sol);
+    let status_ok = matches!(s.status.as_str(), "converged" | "simulated");
+    let negative = |v: Option<f64>| v.is_some_and(|v| v < -1e-6).then_some("warn");
+    let lowest = phys.lowest_in_flight.map(|l| l.0);
+    let lowest_text = phys.lowest_in_flight.map_or_else(
+        || "—".to_string(),
+        |(v, point)| format!("{} ({point})", num(v)),
+    );
+    [
+        cell(&escape_html(&s.status), (!status_ok).then_some("bad")),
+        cell(
+            &s.iterations
+                .map(|i| i.to_string())
+                .unwrap_or_else(|| "—".into()),
+            None,
+        ),
+        cell(&opt(s.cost), None),
+        cell(&opt(s.max_constraint_violation), None),
+        cell(&opt(s.dual_infeasibility), None),
+        cell(&opt(s.solve_seconds), None),
+        cell(&opt(entry.replay_deviation), None),
+        cell(&lowest_text, negative(lowest)),
+        cell(
+            &opt(phys.min_stance_lambda_y),
+            negative(phys.min_stance_lambda_y),
+        ),
+    ]
+    .concat()
+}
+
+/// Header cells matching [`fact_cells`].
+const FACT_HEADERS: &str = "<th>status</th><th>iterations</th><th>cost</th>\
+<th>max constraint violation</th><th>dual infeasibility</th><th>solve time [s]</th>\
+<th>replay deviation</th><th>lowest point in flight [m]</th><th>smallest λy in stance [N]</th>";
+
 fn summary_row(entry: &ReportEntry, sub: &str) -> String {
-    let s = &entry.solution.solver;
     format!(
-        "<tr><td><a href=\"#task-{sub}\">{task}</a></td><td>{status}</td><td>{it}</td><td>{cost}</td>\
-         <td>{viol}</td><td>{dual}</td><td>{time}</td><td>{dev}</td></tr>\n",
+        "<tr><td><a href=\"#task-{sub}\">{task}</a></td>{cells}</tr>\n",
         task = escape_html(&entry.solution.task),
-        status = escape_html(&s.status),
-        it = s
-            .iterations
-            .map(|i| i.to_string())
-            .unwrap_or_else(|| "—".into()),
-        cost = opt(s.cost),
-        viol = opt(s.max_constraint_violation),
-        dual = opt(s.dual_infeasibility),
-        time = opt(s.solve_seconds),
-        dev = opt(entry.replay_deviation),
+        cells = fact_cells(entry),
     )
 }
 
@@ -160,49 +269,44 @@ fn setup(sol: &SolutionFile) -> String {
 
 fn section(entry: &ReportEntry, sub: &str, index: usize) -> Result<String, PlotError> {
     let sol = &entry.solution;
-    let s = &sol.solver;
     let player = player_fragment(sol, index, false)?;
     let compare = if entry.replay.is_some() {
         format!(
             "<figure><img src=\"{sub}/{COMPARE_STEM}.svg\" alt=\"solver vs simulator, {task}\">\
              <figcaption>Solver (wide, light) vs simulator replay of the same controls (dashed); \
-             max deviation {dev} (m or rad).</figcaption></figure>\n",
+             largest state deviation {dev} (m, rad, m/s, rad/s).</figcaption></figure>\n",
             task = escape_html(&sol.task),
             dev = opt(entry.replay_deviation),
         )
     } else {
         String::new()
     };
-    let replay_link = if entry.replay.is_some() {
-        format!(" · <a href=\"{sub}/{COMPARE_STEM}.png\">solver vs simulator (PNG)</a>")
+    let replay_links = if entry.replay.is_some() {
+        format!(
+            " · <a href=\"{sub}/{COMPARE_STEM}.png\">solver vs simulator (PNG)</a> · \
+             <a href=\"{sub}/{REPLAY_FILE}\">simulator replay (JSON)</a>"
+        )
     } else {
         String::new()
     };
+    let notes: String = entry
+        .notes
+        .iter()
+        .map(|n| format!("<p class=\"remark\">{}</p>\n", escape_html(n)))
+        .collect();
     Ok(format!(
         "<h2 id=\"task-{sub}\">{task}</h2>\n<p>{desc}</p>\n<p class=\"setup\">{setup}</p>\n\
-         <table class=\"facts\"><tr><th>solver</th><th>status</th><th>iterations</th><th>cost</th>\
-         <th>max constraint violation</th><th>dual infeasibility</th><th>solve time [s]</th>\
-         <th>replay deviation [m or rad]</th><th>knots</th></tr>\n\
-         <tr><td>{name}</td><td>{status}</td><td>{it}</td><td>{cost}</td><td>{viol}</td><td>{dual}</td>\
-         <td>{time}</td><td>{dev}</td><td>{n}</td></tr></table>\n\
+         <table class=\"facts\"><tr><th>solver</th>{FACT_HEADERS}</tr>\n\
+         <tr><td>{name}</td>{cells}</tr></table>\n{notes}\
          {player}\n<p class=\"links\"><a href=\"{sub}/{HTML_FILE}\">player page</a> · \
          <a href=\"{sub}/{GIF_FILE}\">animated GIF</a> · \
          <a href=\"{sub}/{TRAJECTORY_STEM}.png\">figure (PNG)</a> · \
-         <a href=\"{sub}/{TRAJECTORY_STEM}.svg\">figure (SVG)</a>{replay_link}</p>\n{compare}",
+         <a href=\"{sub}/{TRAJECTORY_STEM}.svg\">figure (SVG)</a> · \
+         <a href=\"{sub}/{SOLUTION_FILE}\">solution (JSON)</a>{replay_links}</p>\n{compare}",
         task = escape_html(&sol.task),
         desc = escape_html(describe(&sol.task)),
         setup = escape_html(&setup(sol)),
-        name = escape_html(&s.name),
-        status = escape_html(&s.status),
-        it = s
-            .iterations
-            .map(|i| i.to_string())
-            .unwrap_or_else(|| "—".into()),
-        cost = opt(s.cost),
-        viol = opt(s.max_constraint_violation),
-        dual = opt(s.dual_infeasibility),
-        time = opt(s.solve_seconds),
-        dev = opt(entry.replay_deviation),
-        n = sol.num_knots(),
+        name = escape_html(&sol.solver.name),
+        cells = fact_cells(entry),
     ))
 }

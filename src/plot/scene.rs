@@ -5,12 +5,24 @@ use crate::io::{ModeName, SolutionFile};
 use crate::plot::kinematics::{LegPoints, Point, leg_points};
 use crate::plot::series::force_at_knot;
 
-/// Arrow length of one body weight (m1 + m2)·g, in leg lengths (l1 + l2).
-pub(crate) const ARROW_LEGS_PER_WEIGHT: f64 = 0.5;
+/// Arrow length of one body weight (m1 + m2)·g, in leg lengths (l1 + l2): a quarter, so
+/// that the 1–3 body weights of a stance phase show at a readable length beside the leg.
+pub(crate) const ARROW_LEGS_PER_WEIGHT: f64 = 0.25;
 
-/// Longest drawn force arrow, in leg lengths; longer forces are clipped to it (and their
-/// magnitude is printed).
-pub(crate) const MAX_ARROW_LEGS: f64 = 1.5;
+/// Longest drawn force arrow, in leg lengths (three body weights); longer forces, such as
+/// the landing impulses of 100 body weights and more, are clipped to it (and their magnitude
+/// is printed), so that they do not set the size of the view.
+pub(crate) const MAX_ARROW_LEGS: f64 = 0.75;
+
+/// Which side of the ground line y = 0 the ground's material is drawn on.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Support {
+    /// Below the line: a floor (every task that stands on its foot).
+    Below,
+    /// Above the line: a ceiling, when the centre of mass is below y = 0 at every knot (the
+    /// pure-dynamics task, hanging from its pinned foot).
+    Above,
+}
 
 /// The leg at one knot.
 #[derive(Debug, Clone, Copy)]
@@ -32,13 +44,15 @@ pub(crate) struct Scene {
     pub frames: Vec<Frame>,
     /// Body weight (m1 + m2)·g, N.
     pub weight: f64,
-    /// Arrow length per newton, m/N: one body weight is drawn half a leg length
-    /// ((l1 + l2)/2) long, so that a standing leg's arrow reaches about its knee height.
+    /// Arrow length per newton, m/N: one body weight is drawn a quarter of a leg length
+    /// ((l1 + l2)/4) long.
     pub metres_per_newton: f64,
     /// Longest arrow, m.
     pub max_arrow: f64,
     /// View box `[x_min, x_max, y_min, y_max]`, m, holding every frame, arrow and the ground.
     pub view: [f64; 4],
+    /// Where the ground's material is drawn.
+    pub support: Support,
 }
 
 impl Scene {
@@ -63,8 +77,14 @@ impl Scene {
                 force: force_at_knot(sol, k),
             })
             .collect();
+        let support = if frames.iter().all(|f| f.pts.com[1] < 0.0) {
+            Support::Above
+        } else {
+            Support::Below
+        };
         let mut scene = Scene {
             frames,
+            support,
             weight,
             metres_per_newton,
             max_arrow: MAX_ARROW_LEGS * leg,

@@ -13,6 +13,9 @@
 
   function fmt(v, digits) { return Number(v).toFixed(digits); }
 
+  // Like fmt, without a minus sign on values that round to zero.
+  function fmtSigned(v, digits) { return fmt(Number(fmt(v, digits)) + 0, digits); }
+
   function player(root) {
     var data = JSON.parse(root.querySelector('script.hp-data').textContent);
     var pick = function (sel) { return root.querySelector(sel); };
@@ -68,7 +71,8 @@
       var mag = Math.sqrt(fx * fx + fy * fy);
       var weights = data.weight > 0 ? mag / data.weight : 0;
       readout.textContent = 't = ' + fmt(data.t[knot], 2) + ' s \u00b7 ' +
-        (data.stance[knot] ? 'stance' : 'flight') + ' \u00b7 |\u03bb| = ' + fmt(mag, 1) +
+        (data.stance[knot] ? 'stance' : 'flight') + ' \u00b7 foot y = ' + fmtSigned(f[1], 3) +
+        ' m \u00b7 |\u03bb| = ' + fmt(mag, 1) +
         ' N = ' + fmt(weights, 2) + ' mg' + (data.clipped[knot] ? ' (arrow clipped)' : '');
       var t = data.t[knot];
       cursors.forEach(function (cur) {

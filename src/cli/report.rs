@@ -1,0 +1,132 @@
+//! `hopper report`.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use anyhow::Context;
+use clap::Args;
+use hopper::ocp::Task;
+use hopper::ocp::tasks::{BUILTIN_TASKS, builtin};
+use hopper::pipeline::Backend;
+use hopper::report::{TaskSummary, solve_and_report};
+
+use super::solve::SolverChoice;
+
+/// Solve the five tasks of the paper, replay each through the simulator, and write an HTML
+/// report (DIR/index.html) with animations, figures and solution files. Exit status 1 if a
+/// task did not converge (the report is written all the same).
+#[derive(Debug, Args)]
+pub struct ReportArgs {
+    /// Output directory of the report.
+    #[arg(long, value_name = "DIR", default_value_os_t = default_report_dir())]
+    pub out: PathBuf,
+    /// NLP solver, with its default options (the tolerances of PROBLEM.md §4).
+    #[arg(long, value_enum, default_value_t = SolverChoice::Native)]
+    pub solver: SolverChoice,
+    /// Keep the foot above the ground (p_f,y ≥ 0) at every flight knot, in every task.
+    #[arg(long)]
+    pub foot_clearance: bool,
+    /// Unilateral contact (λ_y ≥ 0) at every stance step, in every task.
+    #[arg(long)]
+    pub unilateral: bool,
+}
+
+/// `out/report`: under the directory where `hopper solve` writes by default.
+pub fn default_report_dir() -> PathBuf {
+    super::default_out().join("report")
+}
+
+impl ReportArgs {
+    fn tasks(&self) -> anyhow::Result<Vec<Task>> {
+        BUILTIN_TASKS
+            .iter()
+            .map(|&name| {
+                let mut task =
+                    builtin(name).with_context(|| format!("built-in task `{name}` is missing"))?;
+                task.options.foot_clearance = self.foot_clearance;
+                task.options.unilateral = self.unilateral;
+                Ok(task)
+            })
+            .collect()
+    }
+
+    /// The command line that reproduces this report.
+    fn command_line(&self) -> String {
+        let mut cmd = format!("hopper report --out {}", self.out.display());
+        if self.solver == SolverChoice::Ipopt {
+            cmd.push_str(" --solver ipopt");
+        }
+        if self.foot_clearance {
+            cmd.push_str(" --foot-clearance");
+        }
+        if self.unilateral {
+            cmd.push_str(" --unilateral");
+        }
+        cmd
+    }
+}
+
+fn backend(choice: SolverChoice) -> anyhow::Result<Backend> {
+    match choice {
+        SolverChoice::Native => Ok(Backend::Native(Default::default())),
+        SolverChoice::Ipopt => ipopt_backend(),
+    }
+}
+
+#[cfg(feature = "ipopt")]
+fn ipopt_backend() -> anyhow::Result<Backend> {
+    Ok(Backend::Ipopt(Default::default()))
+}
+
+#[cfg(not(feature = "ipopt"))]
+fn ipopt_backend() -> anyhow::Result<Backend> {
+    anyhow::bail!(
+        "this hopper was built without IPOPT; rebuild with `--features ipopt` (needs Debian's coinor-libipopt-dev)"
+    )
+}
+
+fn print_summary(s: &TaskSummary) {
+    let replay = match &s.replay_deviation {
+        Ok(d) => format!("replay deviation {d:.2e}"),
+        Err(e) => format!("replay failed: {e}"),
+    };
+    println!(
+        "{:<13} status {:<17} iterations {:>4}  cost {:>14.6}  max constraint {:.2e}  max dual {:.2e}  {replay}",
+        s.task,
+        s.status.as_str(),
+        s.iterations,
+        s.cost,
+        s.max_constraint_violation,
+        s.dual_infeasibility,
+    );
+}
+
+/// Solves, replays, writes the report, prints where it is; exit status 0 only when every
+/// task converged.
+pub fn run(args: &ReportArgs) -> anyhow::Result<ExitCode> {
+    let backend = backend(args.solver)?;
+    let tasks = args.tasks()?;
+    let note = format!(
+        "Produced by `{}` (hopper {}, solver {}).",
+        args.command_line(),
+        env!("CARGO_PKG_VERSION"),
+        backend.name()
+    );
+    let outcome = solve_and_report(&tasks, &backend, &args.out, &note, print_summary)
+        .with_context(|| format!("writing the report into {}", args.out.display()))?;
+    let shown = std::path::absolute(&outcome.index).unwrap_or_else(|_| outcome.index.clone());
+    println!("report: {}", outcome.index.display());
+    println!("open file://{}", shown.display());
+    if outcome.all_converged() {
+        Ok(ExitCode::SUCCESS)
+    } else {
+        let failed: Vec<&str> = outcome
+            .tasks
+            .iter()
+            .filter(|t| !t.converged())
+            .map(|t| t.task.as_str())
+            .collect();
+        eprintln!("not converged: {}", failed.join(", "));
+        Ok(ExitCode::from(1))
+    }
+}

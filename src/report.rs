@@ -1,0 +1,154 @@
+//! The report job behind `hopper report`: solve tasks, replay each solution's controls
+//! through the simulator (PROBLEM.md §3) and write the HTML report of
+//! [`crate::plot::report`] with every figure, animation and data file.
+//!
+//! A task that does not converge is still reported (its status shows on the page); only a
+//! task that cannot be solved at all (an invalid task or solver option) or an output that
+//! cannot be written stops the job.
+
+use std::path::{Path, PathBuf};
+
+use crate::io::SolutionFile;
+use crate::ocp::Task;
+use crate::pipeline::{Backend, SolveError, replay, solve_task};
+use crate::plot::PlotError;
+use crate::plot::report::{ReportEntry, write_report};
+use crate::solver::SolveStatus;
+
+/// Why the report job stopped.
+#[derive(Debug, thiserror::Error)]
+pub enum ReportError {
+    /// A task could not be solved at all (not a numerical outcome, which is a status).
+    #[error("solving task `{task}`: {source}")]
+    Solve {
+        /// The task's name.
+        task: String,
+        /// The cause.
+        #[source]
+        source: SolveError,
+    },
+    /// The report or one of its files could not be rendered or written.
+    #[error(transparent)]
+    Plot(#[from] PlotError),
+}
+
+/// What the job found for one task.
+#[derive(Debug, Clone)]
+pub struct TaskSummary {
+    /// The task's name.
+    pub task: String,
+    /// How the solve ended.
+    pub status: SolveStatus,
+    /// Solver iterations.
+    pub iterations: usize,
+    /// Objective of PROBLEM.md §4 at the solution.
+    pub cost: f64,
+    /// Largest residual of the §2/§4 conditions at the solution.
+    pub max_constraint_violation: f64,
+    /// ‖∇f + Jᵀy − z‖∞ at the solution.
+    pub dual_infeasibility: f64,
+    /// Wall time of the solve, s.
+    pub solve_seconds: f64,
+    /// Largest |x_replay − x| over every knot and all eight state components (m, rad, m/s,
+    /// rad/s) of the simulator's replay of the solution's controls, or why the replay failed.
+    pub replay_deviation: Result<f64, String>,
+}
+
+impl TaskSummary {
+    /// Whether the solve converged (PROBLEM.md §4's tolerances, as the backend applied them).
+    pub fn converged(&self) -> bool {
+        self.status == SolveStatus::Converged
+    }
+}
+
+/// The written report.
+#[derive(Debug, Clone)]
+pub struct ReportOutcome {
+    /// Path of `index.html`.
+    pub index: PathBuf,
+    /// One summary per task, in the order solved.
+    pub tasks: Vec<TaskSummary>,
+}
+
+impl ReportOutcome {
+    /// Whether every task converged.
+    pub fn all_converged(&self) -> bool {
+        self.tasks.iter().all(TaskSummary::converged)
+    }
+}
+
+/// Largest |a − b| over every knot and component of two trajectories of the same length.
+fn state_deviation(a: &SolutionFile, b: &SolutionFile) -> f64 {
+    a.x.iter()
+        .zip(&b.x)
+        .flat_map(|(p, q)| p.iter().zip(q).map(|(u, v)| (u - v).abs()))
+        .fold(0.0, f64::max)
+}
+
+/// Solves every task of `tasks` with `backend`, replays each solution through the
+/// simulator, and writes the report into `dir` (see [`write_report`]: `dir/index.html`
+/// and one sub-directory per task with `solution.json`, `simulation.json`, figures and
+/// animations). `note` is shown under the report's introduction as plain text (what was
+/// run, e.g. the command line). `progress` is called after each task is solved.
+///
+/// # Errors
+/// [`ReportError::Solve`] if a task cannot be transcribed or the backend rejects it (a
+/// solve that merely fails to converge is reported, not an error); [`ReportError::Plot`] if
+/// an output cannot be rendered or written.
+pub fn solve_and_report(
+    tasks: &[Task],
+    backend: &Backend,
+    dir: &Path,
+    note: &str,
+    mut progress: impl FnMut(&TaskSummary),
+) -> Result<ReportOutcome, ReportError> {
+    let mut entries = Vec::with_capacity(tasks.len());
+    let mut summaries = Vec::with_capacity(tasks.len());
+    for task in tasks {
+        let outcome = solve_task(task, backend, None).map_err(|source| ReportError::Solve {
+            task: task.name.clone(),
+            source,
+        })?;
+        let (replay_file, replay_deviation) = match replay(&outcome.file) {
+            Ok(sim) => {
+                let dev = state_deviation(&outcome.file, &sim.file);
+                (Some(sim.file), Ok(dev))
+            }
+            Err(e) => (None, Err(e.to_string())),
+        };
+        let mut notes = Vec::new();
+        if let Err(e) = &replay_deviation {
+            notes.push(format!("The simulator could not replay the controls: {e}"));
+        }
+        if outcome.result.status != SolveStatus::Converged {
+            notes.push(format!(
+                "The solver stopped without converging ({}); the trajectory shown is its last \
+                 iterate.",
+                outcome.result.status
+            ));
+        }
+        let summary = TaskSummary {
+            task: task.name.clone(),
+            status: outcome.result.status,
+            iterations: outcome.result.iterations,
+            cost: outcome.file.solver.cost.unwrap_or(f64::NAN),
+            max_constraint_violation: outcome.residuals.max(),
+            dual_infeasibility: outcome.result.dual_infeasibility,
+            solve_seconds: outcome.solve_seconds,
+            replay_deviation: replay_deviation.clone(),
+        };
+        progress(&summary);
+        summaries.push(summary);
+        entries.push(ReportEntry {
+            solution: outcome.file,
+            replay: replay_file,
+            replay_deviation: replay_deviation.ok(),
+            notes,
+        });
+    }
+    let index = write_report(dir, &entries, note)?;
+    Ok(ReportOutcome {
+        index,
+        tasks: summaries,
+    })
+}
