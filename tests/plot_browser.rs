@@ -276,3 +276,50 @@ fn report_initialises_every_player_without_console_errors() {
         );
     }
 }
+
+#[test]
+fn the_report_of_the_command_plays_every_real_solution() {
+    let Some(browser) = browser_or_skip() else {
+        return;
+    };
+    let dir = out_dir("browser_cli_report");
+    let out = Command::new(env!("CARGO_BIN_EXE_hopper"))
+        .args(["report", "--out"])
+        .arg(&dir)
+        .output()
+        .expect("cannot run hopper");
+    assert!(
+        out.status.success(),
+        "hopper report failed: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let tasks = [
+        "dynamics",
+        "vertical-hop",
+        "forward-hop",
+        "front-flip",
+        "back-flip",
+    ];
+    // t = 0.49 s: knot 49, the last flight knot of the hops (foot below the ground).
+    let (dom, console) = dump(
+        &browser,
+        &dir.join("index.html"),
+        0.49,
+        &dir.join("chromium"),
+    );
+    assert!(console.is_empty(), "console output: {console:#?}");
+    assert_eq!(dom.matches("data-ready=\"1\"").count(), tasks.len());
+    assert_eq!(dom.matches("data-knot=\"49\"").count(), tasks.len());
+    for (i, task) in tasks.iter().enumerate() {
+        let sol = hopper::io::SolutionFile::read(&dir.join(task).join("solution.json")).unwrap();
+        let (l1, l2, com) = drawn_leg(&dom, i);
+        let [foot, knee, hip, c] = leg(&sol, 49);
+        let want = [
+            foot[0], foot[1], knee[0], knee[1], hip[0], hip[1], c[0], c[1],
+        ];
+        let got = [l1[0], l1[1], l1[2], l1[3], l2[2], l2[3], com[0], com[1]];
+        for (g, w) in got.iter().zip(&want) {
+            assert!(close(*g, *w), "{task}: drawn {got:?}, want {want:?}");
+        }
+    }
+}

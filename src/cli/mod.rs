@@ -38,10 +38,22 @@ pub enum Command {
     /// Re-check a solution file: residuals, cost and the simulator replay of its controls.
     Verify(verify::VerifyArgs),
     /// Draw the figures of a solution file (time series; solver vs simulator replay).
+    ///
+    /// Writes trajectory.svg/.png (positions, angles, contact force and torques over time,
+    /// stance shaded, reference dashed) and, unless the file is itself a simulation,
+    /// solver_vs_simulator.svg/.png (the simulator's replay of its controls over it).
     Plot(plot::PlotArgs),
     /// Animate a solution file: an animated GIF and an interactive HTML player.
+    ///
+    /// Writes animation.gif (the leg to scale, the contact force as an arrow, looping) and
+    /// animation.html (a self-contained player: play/pause, time slider, speed, the figure
+    /// with a time cursor; `?t=SECONDS` in the URL shows that instant).
     Animate(animate::AnimateArgs),
     /// Solve all five tasks, replay them through the simulator, write an HTML report.
+    ///
+    /// Writes DIR/index.html and, per task, DIR/TASK/ with solution.json, simulation.json,
+    /// the figures and the animations; prints where the report is. Exit status 1 if a task
+    /// did not converge (the report is written all the same), 2 on an error.
     Report(report::ReportArgs),
 }
 

@@ -29,6 +29,9 @@ pub struct ReportArgs {
     /// Unilateral contact (λ_y ≥ 0) at every stance step, in every task.
     #[arg(long)]
     pub unilateral: bool,
+    /// Iteration limit of each solve.
+    #[arg(long, value_name = "N", default_value_t = 3000)]
+    pub max_iter: usize,
 }
 
 /// `out/report`: under the directory where `hopper solve` writes by default.
@@ -62,24 +65,40 @@ impl ReportArgs {
         if self.unilateral {
             cmd.push_str(" --unilateral");
         }
+        if self.max_iter != 3000 {
+            cmd.push_str(&format!(" --max-iter {}", self.max_iter));
+        }
         cmd
     }
 }
 
-fn backend(choice: SolverChoice) -> anyhow::Result<Backend> {
+/// The solver with its default options (PROBLEM.md §4's tolerances) and `max_iter`.
+fn backend(choice: SolverChoice, max_iter: usize) -> anyhow::Result<Backend> {
     match choice {
-        SolverChoice::Native => Ok(Backend::Native(Default::default())),
-        SolverChoice::Ipopt => ipopt_backend(),
+        SolverChoice::Native => {
+            let options = hopper::solver::ipm::IpmOptions {
+                max_iter,
+                ..Default::default()
+            };
+            options.validate()?;
+            Ok(Backend::Native(options))
+        }
+        SolverChoice::Ipopt => ipopt_backend(max_iter),
     }
 }
 
 #[cfg(feature = "ipopt")]
-fn ipopt_backend() -> anyhow::Result<Backend> {
-    Ok(Backend::Ipopt(Default::default()))
+fn ipopt_backend(max_iter: usize) -> anyhow::Result<Backend> {
+    let options = hopper::solver::ipopt::IpoptOptions {
+        max_iter: u32::try_from(max_iter).context("--max-iter is too large for IPOPT")?,
+        ..Default::default()
+    };
+    options.validate()?;
+    Ok(Backend::Ipopt(options))
 }
 
 #[cfg(not(feature = "ipopt"))]
-fn ipopt_backend() -> anyhow::Result<Backend> {
+fn ipopt_backend(_max_iter: usize) -> anyhow::Result<Backend> {
     anyhow::bail!(
         "this hopper was built without IPOPT; rebuild with `--features ipopt` (needs Debian's coinor-libipopt-dev)"
     )
@@ -104,7 +123,7 @@ fn print_summary(s: &TaskSummary) {
 /// Solves, replays, writes the report, prints where it is; exit status 0 only when every
 /// task converged.
 pub fn run(args: &ReportArgs) -> anyhow::Result<ExitCode> {
-    let backend = backend(args.solver)?;
+    let backend = backend(args.solver, args.max_iter)?;
     let tasks = args.tasks()?;
     let note = format!(
         "Produced by `{}` (hopper {}, solver {}).",

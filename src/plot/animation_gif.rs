@@ -2,9 +2,10 @@
 //! the ground, the contact force as an arrow (one body weight = a quarter of a leg length),
 //! the centre-of-mass trace, the time, mode and foot height.
 //!
-//! Frames are drawn with plotters into one RGB buffer and encoded with the `gif` crate: each
-//! frame stores only the rectangle that changed since the previous one, with its own delay,
-//! so that the frames around take-off and landing can be shown without changing the timing.
+//! Frames are drawn with plotters into one RGB buffer and encoded with the `gif` crate in one
+//! fixed palette ([`crate::plot::palette`]): each frame stores only the rectangle that
+//! changed since the previous one, with its own delay, so that the frames around take-off
+//! and landing can be shown without changing the timing.
 
 use std::fs::File;
 use std::io::BufWriter;
@@ -19,10 +20,11 @@ use crate::plot::PlotError;
 use crate::plot::font::{self, FAMILY};
 use crate::plot::kinematics::Point;
 use crate::plot::markup::num;
+use crate::plot::palette::Palette;
 use crate::plot::panels::ensure_parent;
 use crate::plot::scene::{Scene, Support};
 use crate::plot::series::checked;
-use crate::plot::style::{FAINT, INK, LINK1, LINK2, ORANGE, RED, TICK_SIZE};
+use crate::plot::style::{FAINT, GROUND, HATCH, INK, LINK1, LINK2, ORANGE, RED, TICK_SIZE};
 
 /// File name that the report uses for the GIF.
 pub const GIF_FILE: &str = "animation.gif";
@@ -217,15 +219,19 @@ pub fn write_animation_gif(
         path: path.to_path_buf(),
         source,
     })?;
-    let mut encoder =
-        gif::Encoder::new(BufWriter::new(file), w16, h16, &[]).map_err(|e| draw_err(&e))?;
+    let palette = Palette::new(
+        &[WHITE, INK, FAINT, LINK1, LINK2, ORANGE, RED, GROUND, HATCH],
+        [WHITE, GROUND],
+    );
+    let mut encoder = gif::Encoder::new(BufWriter::new(file), w16, h16, palette.rgb())
+        .map_err(|e| draw_err(&e))?;
     encoder
         .set_repeat(gif::Repeat::Infinite)
         .map_err(|e| draw_err(&e))?;
     let len = 3 * width as usize * height as usize;
     let mut current = vec![0u8; len];
     let mut previous = vec![0u8; len];
-    let mut patch = Vec::with_capacity(len);
+    let mut patch = Vec::with_capacity(len / 3);
     for (i, (&k, &delay)) in knots.iter().zip(&delays).enumerate() {
         {
             let root =
@@ -241,14 +247,19 @@ pub fn write_animation_gif(
         patch.clear();
         for y in top..top + ph {
             let row = 3 * (y * width as usize + left);
-            patch.extend_from_slice(&current[row..row + 3 * pw]);
+            palette.map_into(&current[row..row + 3 * pw], &mut patch);
         }
         // The rectangle lies inside the u16-sized image, so its coordinates fit in u16.
-        let mut frame = gif::Frame::from_rgb_speed(pw as u16, ph as u16, &patch, 10);
-        frame.left = left as u16;
-        frame.top = top as u16;
-        frame.delay = (delay / 10) as u16;
-        frame.dispose = gif::DisposalMethod::Keep;
+        let frame = gif::Frame {
+            left: left as u16,
+            top: top as u16,
+            width: pw as u16,
+            height: ph as u16,
+            delay: (delay / 10) as u16,
+            dispose: gif::DisposalMethod::Keep,
+            buffer: std::borrow::Cow::Borrowed(&patch),
+            ..gif::Frame::default()
+        };
         encoder.write_frame(&frame).map_err(|e| draw_err(&e))?;
         std::mem::swap(&mut current, &mut previous);
     }
@@ -278,8 +289,7 @@ fn draw_frame<DB: DrawingBackend>(
         Support::Below => (gy, hi),
         Support::Above => (HEADER as i32, gy),
     };
-    let ground = RGBColor(232, 226, 214);
-    root.draw(&Rectangle::new([(0, top), (wi, bottom)], ground.filled()))?;
+    root.draw(&Rectangle::new([(0, top), (wi, bottom)], GROUND.filled()))?;
     // 45° hatching, each line clipped to the strip by hand.
     let depth = bottom - top;
     if depth > 0 {
@@ -290,10 +300,7 @@ fn draw_frame<DB: DrawingBackend>(
             } else {
                 (x + depth, top)
             };
-            root.draw(&PathElement::new(
-                vec![start, end],
-                RGBColor(200, 190, 170).stroke_width(1),
-            ))?;
+            root.draw(&PathElement::new(vec![start, end], HATCH.stroke_width(1)))?;
         }
     }
     root.draw(&PathElement::new(

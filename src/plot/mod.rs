@@ -24,6 +24,7 @@ pub mod figures;
 mod font;
 mod kinematics;
 mod markup;
+mod palette;
 mod panels;
 pub mod report;
 mod scene;

@@ -26,6 +26,10 @@ pub(crate) const FAINT: RGBColor = RGBColor(190, 190, 190);
 pub(crate) const LINK1: RGBColor = RGBColor(31, 119, 180);
 /// Link 2 (upper) in the animations.
 pub(crate) const LINK2: RGBColor = RGBColor(148, 103, 189);
+/// The ground's material in the animations (the player's CSS uses the same `#e8e2d6`).
+pub(crate) const GROUND: RGBColor = RGBColor(232, 226, 214);
+/// Hatching of the ground in the GIF.
+pub(crate) const HATCH: RGBColor = RGBColor(200, 190, 170);
 
 /// Opacity of the stance shading.
 pub(crate) const STANCE_ALPHA: f64 = 0.10;
