@@ -4,13 +4,13 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use anyhow::Context;
-use clap::Args;
+use clap::{Args, Parser};
 use hopper::ocp::Task;
 use hopper::ocp::tasks::{BUILTIN_TASKS, builtin};
 use hopper::pipeline::Backend;
 use hopper::report::{TaskSummary, solve_and_report};
 
-use super::solve::SolverChoice;
+use super::solve::{SolveArgs, SolverChoice};
 
 /// Solve the five tasks of the paper, replay each through the simulator, and write an HTML
 /// report (DIR/index.html) with animations, figures and solution files. Exit status 1 if a
@@ -20,7 +20,7 @@ pub struct ReportArgs {
     /// Output directory of the report.
     #[arg(long, value_name = "DIR", default_value_os_t = default_report_dir())]
     pub out: PathBuf,
-    /// NLP solver, with its default options (the tolerances of PROBLEM.md §4).
+    /// NLP solver, with the default options of `hopper solve`.
     #[arg(long, value_enum, default_value_t = SolverChoice::Native)]
     pub solver: SolverChoice,
     /// Keep the foot above the ground (p_f,y ≥ 0) at every flight knot, in every task.
@@ -72,36 +72,30 @@ impl ReportArgs {
     }
 }
 
-/// The solver with its default options (PROBLEM.md §4's tolerances) and `max_iter`.
+/// The backend of `hopper solve all --quiet --solver SOLVER --max-iter N`: the report
+/// solves with exactly the solve command's default options (tolerances included).
 fn backend(choice: SolverChoice, max_iter: usize) -> anyhow::Result<Backend> {
-    match choice {
-        SolverChoice::Native => {
-            let options = hopper::solver::ipm::IpmOptions {
-                max_iter,
-                ..Default::default()
-            };
-            options.validate()?;
-            Ok(Backend::Native(options))
-        }
-        SolverChoice::Ipopt => ipopt_backend(max_iter),
+    #[derive(Parser)]
+    struct Solve {
+        #[command(flatten)]
+        args: SolveArgs,
     }
-}
-
-#[cfg(feature = "ipopt")]
-fn ipopt_backend(max_iter: usize) -> anyhow::Result<Backend> {
-    let options = hopper::solver::ipopt::IpoptOptions {
-        max_iter: u32::try_from(max_iter).context("--max-iter is too large for IPOPT")?,
-        ..Default::default()
+    let solver = match choice {
+        SolverChoice::Native => "native",
+        SolverChoice::Ipopt => "ipopt",
     };
-    options.validate()?;
-    Ok(Backend::Ipopt(options))
-}
-
-#[cfg(not(feature = "ipopt"))]
-fn ipopt_backend(_max_iter: usize) -> anyhow::Result<Backend> {
-    anyhow::bail!(
-        "this hopper was built without IPOPT; rebuild with `--features ipopt` (needs Debian's coinor-libipopt-dev)"
-    )
+    let max_iter = max_iter.to_string();
+    let argv = [
+        "hopper solve",
+        "all",
+        "--quiet",
+        "--solver",
+        solver,
+        "--max-iter",
+        &max_iter,
+    ];
+    let solve = Solve::try_parse_from(argv).context("the solve command's options")?;
+    solve.args.backend()
 }
 
 fn print_summary(s: &TaskSummary) {

@@ -146,8 +146,39 @@ impl PixelMap {
     }
 }
 
-/// Height of the text strip above the scene, px.
-const HEADER: u32 = 46;
+/// How the text above the scene is laid out at an image width.
+struct HeaderLayout {
+    /// Two lines with the task name (from 400 px), or three shorter lines without it.
+    wide: bool,
+    /// Font size, px.
+    font_px: u32,
+    /// Line pitch, px.
+    line_px: i32,
+}
+
+impl HeaderLayout {
+    fn for_width(width: u32) -> Self {
+        if width >= 400 {
+            HeaderLayout {
+                wide: true,
+                font_px: TICK_SIZE,
+                line_px: 19,
+            }
+        } else {
+            HeaderLayout {
+                wide: false,
+                font_px: 12,
+                line_px: 16,
+            }
+        }
+    }
+
+    /// Height of the text strip above the scene, px.
+    fn height(&self) -> u32 {
+        let lines = if self.wide { 2 } else { 3 };
+        8 + lines * self.line_px as u32
+    }
+}
 
 /// The smallest rectangle `(left, top, width, height)` in which `a` and `b` (RGB rows of
 /// `width` px) differ, or a 1 × 1 rectangle at the origin if they are equal.
@@ -200,12 +231,13 @@ pub fn write_animation_gif(
     let (dx, dy) = ((x_max - x_min).max(1e-6), (y_max - y_min).max(1e-6));
     let width = options.width;
     let scene_h = ((f64::from(width) * dy / dx).round() as u32).clamp(width / 2, width * 3 / 2);
-    let height = scene_h + HEADER;
+    let header = HeaderLayout::for_width(width).height();
+    let height = scene_h + header;
     let scale = (f64::from(width) / dx).min(f64::from(scene_h) / dy);
     let map = PixelMap {
         scale,
         x0: 0.5 * (f64::from(width) - dx * scale),
-        y0: f64::from(HEADER) + 0.5 * (f64::from(scene_h) + dy * scale),
+        y0: f64::from(header) + 0.5 * (f64::from(scene_h) + dy * scale),
         view: scene.view,
     };
     let knots = frame_knots(&sol.modes, options.frame_stride);
@@ -287,7 +319,7 @@ fn draw_frame<DB: DrawingBackend>(
     let (wi, hi) = (w as i32, h as i32);
     let (top, bottom) = match scene.support {
         Support::Below => (gy, hi),
-        Support::Above => (HEADER as i32, gy),
+        Support::Above => (HeaderLayout::for_width(w).height() as i32, gy),
     };
     root.draw(&Rectangle::new([(0, top), (wi, bottom)], GROUND.filled()))?;
     // 45° hatching, each line clipped to the strip by hand.
@@ -378,36 +410,44 @@ fn draw_frame<DB: DrawingBackend>(
             color.filled(),
         ))?;
     }
-    // Text: time, mode, force; task; scale bar.
-    let font = (FAMILY, TICK_SIZE).into_font().color(&INK);
+    // Text: time, mode, foot height, force (and the task where it fits); scale bar.
+    let layout = HeaderLayout::for_width(w);
+    let font = (FAMILY, layout.font_px).into_font().color(&INK);
     let left = font.pos(Pos::new(HPos::Left, VPos::Top));
     let right = font.pos(Pos::new(HPos::Right, VPos::Top));
     let mode = if frame.stance { "stance" } else { "flight" };
-    root.draw(&Text::new(
-        format!(
-            "t = {:.2} s   {mode}   foot y = {:.3} m",
-            frame.t,
-            // Rounded first, so that a foot on the ground shows no minus sign.
-            (frame.pts.foot[1] * 1e3).round() / 1e3 + 0.0
-        ),
-        (8, 6),
-        left.clone(),
-    ))?;
+    let time = format!("t = {:.2} s   {mode}", frame.t);
+    // Rounded first, so that a foot on the ground shows no minus sign.
+    let foot = format!(
+        "foot y = {:.3} m",
+        (frame.pts.foot[1] * 1e3).round() / 1e3 + 0.0
+    );
     let f = frame.force[0].hypot(frame.force[1]);
     let in_weights = if scene.weight > 0.0 {
         f / scene.weight
     } else {
         0.0
     };
-    let clip_note = if clipped { " (arrow clipped)" } else { "" };
     // Below a micronewton the force is the solver's round-off of a zero (flight steps).
-    let force_text = if f < 1e-6 {
-        "|λ| < 1e-6 N".to_string()
-    } else {
-        format!("|λ| = {} N = {in_weights:.2} mg{clip_note}", num(f))
+    let force = match (f < 1e-6, layout.wide, clipped) {
+        (true, ..) => "|λ| < 1e-6 N".to_string(),
+        (false, true, true) => format!("|λ| = {} N = {in_weights:.2} mg (arrow clipped)", num(f)),
+        (false, true, false) => format!("|λ| = {} N = {in_weights:.2} mg", num(f)),
+        (false, false, true) => format!("|λ| = {} N (clipped)", num(f)),
+        (false, false, false) => format!("|λ| = {} N", num(f)),
     };
-    root.draw(&Text::new(force_text, (8, 25), left))?;
-    root.draw(&Text::new(sol.task.clone(), (w as i32 - 8, 6), right))?;
+    let lines = if layout.wide {
+        vec![format!("{time}   {foot}"), force]
+    } else {
+        vec![time, foot, force]
+    };
+    for (i, line) in lines.into_iter().enumerate() {
+        let y = 6 + i as i32 * layout.line_px;
+        root.draw(&Text::new(line, (8, y), left.clone()))?;
+    }
+    if layout.wide {
+        root.draw(&Text::new(sol.task.clone(), (w as i32 - 8, 6), right))?;
+    }
     let bar_m = 0.5;
     let bar_px = (bar_m * map.scale).round() as i32;
     let (bx, by) = (w as i32 - 12 - bar_px, h as i32 - 10);
