@@ -156,7 +156,7 @@ h1 { font-size: 24px; } h2 { font-size: 20px; margin-top: 36px; border-top: 1px 
 padding-top: 16px; }\n\
 table.facts { border-collapse: collapse; font-size: 14px; margin: 8px 0; }\n\
 table.facts th, table.facts td { border: 1px solid #ccc; padding: 3px 8px; text-align: right; }\n\
-table.facts th { background: #eee; } table.facts td:first-child { text-align: left; }\n\
+table.facts th { background: #eee; } table.facts td:first-child, table.facts th:first-child { text-align: left; white-space: nowrap; }\n\
 table.facts td.bad { background: #f6d5d5; color: #8a1010; font-weight: bold; }\n\
 table.facts td.warn { background: #fbeccf; }\n\
 .links, .setup, .note { font-size: 14px; } p.remark { background: #fbeccf; padding: 4px 8px; }\n\
