@@ -92,6 +92,31 @@ pub fn replay(file: &SolutionFile) -> Result<Simulation, PipelineError> {
     simulate_task(&task, &controls)
 }
 
+/// The constraint tolerance `hopper` solves to by default. PROBLEM.md §4 asks for 1e-8; this
+/// is stricter so that the simulator's replay of a solution's controls reproduces its states
+/// to 1e-6 even on the flips, whose flight amplifies residuals about 10⁵-fold. It costs at
+/// most one more Newton step.
+pub const DEFAULT_CONSTR_VIOL_TOL: f64 = 1e-11;
+
+/// The native solver's options as `hopper solve` uses them by default: IPOPT's defaults with
+/// [`DEFAULT_CONSTR_VIOL_TOL`].
+pub fn default_native_options() -> crate::solver::ipm::IpmOptions {
+    crate::solver::ipm::IpmOptions {
+        constr_viol_tol: DEFAULT_CONSTR_VIOL_TOL,
+        ..Default::default()
+    }
+}
+
+/// IPOPT's options as `hopper solve --solver ipopt` uses them by default (silent), with
+/// [`DEFAULT_CONSTR_VIOL_TOL`].
+#[cfg(feature = "ipopt")]
+pub fn default_ipopt_options() -> crate::solver::ipopt::IpoptOptions {
+    crate::solver::ipopt::IpoptOptions {
+        constr_viol_tol: DEFAULT_CONSTR_VIOL_TOL,
+        ..Default::default()
+    }
+}
+
 /// Which NLP solver runs, with its options.
 #[derive(Debug, Clone)]
 pub enum Backend {

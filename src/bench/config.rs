@@ -29,12 +29,13 @@ impl Solver {
         self.backend(None).name()
     }
 
-    /// The backend with its default options (IPOPT silent), except the iteration limit
+    /// The backend with the options `hopper solve` uses by default (IPOPT silent), except
+    /// the iteration limit
     /// where `max_iter` is given.
     pub fn backend(self, max_iter: Option<usize>) -> Backend {
         match self {
             Solver::Native => {
-                let defaults = crate::solver::ipm::IpmOptions::default();
+                let defaults = crate::pipeline::default_native_options();
                 Backend::Native(crate::solver::ipm::IpmOptions {
                     max_iter: max_iter.unwrap_or(defaults.max_iter),
                     ..defaults
@@ -42,7 +43,7 @@ impl Solver {
             }
             #[cfg(feature = "ipopt")]
             Solver::Ipopt => {
-                let defaults = crate::solver::ipopt::IpoptOptions::default();
+                let defaults = crate::pipeline::default_ipopt_options();
                 let max_iter = max_iter.map_or(defaults.max_iter, |limit| {
                     u32::try_from(limit).unwrap_or(u32::MAX)
                 });

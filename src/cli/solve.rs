@@ -56,7 +56,7 @@ pub struct SolveArgs {
     /// Largest unscaled constraint violation at convergence. PROBLEM.md §4 asks for 1e-8; the
     /// default is stricter so that the simulator's replay of the controls reproduces the
     /// states to 1e-6 even on the flips, whose flight amplifies residuals ~10⁵-fold.
-    #[arg(long, default_value_t = 1e-11)]
+    #[arg(long, default_value_t = hopper::pipeline::DEFAULT_CONSTR_VIOL_TOL)]
     pub constr_viol_tol: f64,
     /// Largest unscaled dual infeasibility ‖∇f + Jᵀy − z‖∞ at convergence.
     #[arg(long, default_value_t = 1e-6)]
