@@ -5,7 +5,7 @@ use std::collections::BTreeMap;
 use crate::io::{
     IoError, ParamsRecord, SOLUTION_FORMAT, SolutionFile, SolverRecord, WeightsRecord,
 };
-use crate::model::{Actuation, Control, Force, Params, State};
+use crate::model::{Actuation, Control, Force, State};
 use crate::ocp::{Goal, Task, TaskOptions, Weights};
 
 /// A trajectory as rows: states (N), controls (N−1), contact forces (N−1).
@@ -40,17 +40,7 @@ pub fn solution_file(task: &Task, traj: &Trajectory, solver: SolverRecord) -> So
     SolutionFile {
         format: SOLUTION_FORMAT.to_string(),
         task: task.name.clone(),
-        params: ParamsRecord {
-            m1: p.m1,
-            m2: p.m2,
-            l1: p.l1,
-            l2: p.l2,
-            i1: p.i1,
-            i2: p.i2,
-            g: p.g,
-            h: p.h,
-            actuation: task.actuation.name().to_string(),
-        },
+        params: ParamsRecord::new(p, task.actuation.name()),
         modes: task.modes.clone(),
         x: rows(&traj.x),
         u: rows(&traj.u),
@@ -97,16 +87,7 @@ pub fn task_of(file: &SolutionFile) -> Result<Task, IoError> {
         field: "params.actuation".into(),
         reason: format!("unknown actuation model \"{}\"", r.actuation),
     })?;
-    let params = Params {
-        m1: r.m1,
-        m2: r.m2,
-        l1: r.l1,
-        l2: r.l2,
-        i1: r.i1,
-        i2: r.i2,
-        g: r.g,
-        h: r.h,
-    };
+    let params = r.params();
     params.validate().map_err(|e| IoError::Invalid {
         field: "params".into(),
         reason: e.to_string(),

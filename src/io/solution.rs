@@ -11,6 +11,7 @@ use std::path::Path;
 use serde::{Deserialize, Serialize};
 
 use crate::io::IoError;
+use crate::model::Params;
 use crate::model::contact::Mode;
 
 /// The value of the `format` field this version writes and reads.
@@ -42,6 +43,37 @@ pub struct ParamsRecord {
     pub h: f64,
     /// Actuation model name (`"seed"` is PROBLEM.md §1's B).
     pub actuation: String,
+}
+
+impl ParamsRecord {
+    /// The record of model parameters `p` with the actuation model named `actuation`.
+    pub fn new(p: &Params, actuation: &str) -> Self {
+        Self {
+            m1: p.m1,
+            m2: p.m2,
+            l1: p.l1,
+            l2: p.l2,
+            i1: p.i1,
+            i2: p.i2,
+            g: p.g,
+            h: p.h,
+            actuation: actuation.to_string(),
+        }
+    }
+
+    /// The model parameters of the record (not validated; see [`Params::validate`]).
+    pub fn params(&self) -> Params {
+        Params {
+            m1: self.m1,
+            m2: self.m2,
+            l1: self.l1,
+            l2: self.l2,
+            i1: self.i1,
+            i2: self.i2,
+            g: self.g,
+            h: self.h,
+        }
+    }
 }
 
 /// Diagonals of the cost weights Q, R and Q_N.

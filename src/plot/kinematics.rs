@@ -2,7 +2,6 @@
 //! solution file's parameters to [`crate::model::kinematics`] (PROBLEM.md §1).
 
 use crate::io::ParamsRecord;
-use crate::model::Params;
 use crate::model::kinematics::{self, Coords};
 
 /// A point in the world frame, m (y up, ground at y = 0).
@@ -21,25 +20,11 @@ pub(crate) struct LegPoints {
     pub com: Point,
 }
 
-/// The model parameters of a solution file's record (the actuation name is not needed).
-pub(crate) fn model_params(p: &ParamsRecord) -> Params {
-    Params {
-        m1: p.m1,
-        m2: p.m2,
-        l1: p.l1,
-        l2: p.l2,
-        i1: p.i1,
-        i2: p.i2,
-        g: p.g,
-        h: p.h,
-    }
-}
-
 /// The leg's points at `q = [x, y, θ1, θ2]` (m, m, rad, rad) with the masses and lengths of
 /// `params`. A leg of zero total mass (which `validate` of the model rejects) puts its centre
 /// of mass midway between the link centres instead of dividing by zero.
 pub(crate) fn leg_points(params: &ParamsRecord, q: &[f64]) -> LegPoints {
-    let p = model_params(params);
+    let p = params.params();
     let c = Coords::new(q[0], q[1], q[2], q[3]);
     let arr = |v: kinematics::Point| [v[0], v[1]];
     let com = if p.total_mass() > 0.0 {
