@@ -3,7 +3,7 @@
 //! the centre-of-mass trace, the time, mode and foot height.
 //!
 //! Frames are drawn with plotters into one RGB buffer and encoded with the `gif` crate in one
-//! fixed palette ([`crate::plot::palette`]): each frame stores only the rectangle that
+//! fixed palette (`plot::palette`): each frame stores only the rectangle that
 //! changed since the previous one, with its own delay, so that the frames around take-off
 //! and landing can be shown without changing the timing.
 
