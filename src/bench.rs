@@ -37,7 +37,9 @@
 //!   "repeat": 20,
 //!   "max_iter": null,
 //!   "tasks": [
-//!     {"task": "vertical-hop", "knots": 75, "foot_clearance": false, "unilateral": false,
+//!     {"task": "vertical-hop", "knots": 75, "actuation": "seed",
+//!      "options": {"unilateral": false, "friction": null, "foot_clearance": false,
+//!                  "torque_limit": null, "knee_range": null},
 //!      "solvers": [
 //!        {"solver": "native-ipm", "status": "converged", "iterations": 9,
 //!         "cost": 5537.699388, "repeatable": true, "runs": 20, "median_seconds": 0.0087,
@@ -121,8 +123,8 @@ pub fn run(
         tasks.push(TaskBench {
             task: task.name.clone(),
             knots: task.num_knots(),
-            foot_clearance: task.options.foot_clearance,
-            unilateral: task.options.unilateral,
+            actuation: task.actuation.name().to_string(),
+            options: task.options,
             native_over_ipopt: native_over_ipopt(&solvers),
             solvers,
         });

@@ -4,6 +4,7 @@ use hopper::bench::{
     BENCH_FORMAT, BenchReport, Ratio, ScalingReport, ScalingRow, ScalingRun, SolverTiming,
     TaskBench, scaling_table, task_table,
 };
+use hopper::ocp::TaskOptions;
 
 fn timing(solver: &str, iterations: usize, median_seconds: f64) -> SolverTiming {
     SolverTiming {
@@ -38,16 +39,20 @@ fn report() -> BenchReport {
             TaskBench {
                 task: "vertical-hop".into(),
                 knots: 75,
-                foot_clearance: true,
-                unilateral: true,
+                actuation: "seed".into(),
+                options: TaskOptions {
+                    foot_clearance: true,
+                    unilateral: true,
+                    ..TaskOptions::default()
+                },
                 solvers: vec![native.clone(), ipopt.clone()],
                 native_over_ipopt: ratio,
             },
             TaskBench {
                 task: "front-flip".into(),
                 knots: 100,
-                foot_clearance: false,
-                unilateral: false,
+                actuation: "seed".into(),
+                options: TaskOptions::default(),
                 solvers: vec![unrepeatable],
                 native_over_ipopt: None,
             },

@@ -131,8 +131,10 @@ fn json_report_has_the_documented_shape() {
         assert_eq!(entry["task"], name);
         let task = builtin(name).expect("built-in");
         assert_eq!(count(entry, "knots"), task.num_knots());
-        assert_eq!(entry["foot_clearance"], false);
-        assert_eq!(entry["unilateral"], false);
+        assert_eq!(entry["actuation"], "seed");
+        assert_eq!(entry["options"]["foot_clearance"], false);
+        assert_eq!(entry["options"]["unilateral"], false);
+        assert_eq!(entry["options"]["friction"], Value::Null);
         let solvers = entry["solvers"].as_array().expect("solvers is a list");
         let order: Vec<&str> = solvers
             .iter()

@@ -113,9 +113,8 @@ fn hops_with_foot_clearance_and_unilateral_contact_converge_and_satisfy_both() {
                 assert!(l[1] >= -1e-8, "{name}: λy = {} at step {k}", l[1]);
             }
         }
-        let options = o.file.options.as_ref().expect("options recorded");
-        assert_eq!(options["foot_clearance"], true);
-        assert_eq!(options["unilateral"], true);
+        assert!(o.file.options.foot_clearance);
+        assert!(o.file.options.unilateral);
         assert!(o.file.solver.cost.unwrap() > seed.file.solver.cost.unwrap());
     }
 }

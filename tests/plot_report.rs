@@ -22,9 +22,7 @@ fn report_holds_every_task_and_links_only_local_files_that_exist() {
     replay.x[10][2] += 1e-9;
     let mut flip = back_flip();
     flip.solver.status = "max_iterations".into();
-    let mut options = std::collections::BTreeMap::new();
-    options.insert("unilateral".to_string(), serde_json::Value::Bool(true));
-    flip.options = Some(options);
+    flip.options.unilateral = true;
     let entries = vec![
         ReportEntry {
             solution: dyn_sol,

@@ -62,10 +62,10 @@ pub struct TaskBench {
     pub task: String,
     /// Number of knots N.
     pub knots: usize,
-    /// Whether the foot-clearance option (PROBLEM.md §6) was on.
-    pub foot_clearance: bool,
-    /// Whether the unilateral-contact option was on.
-    pub unilateral: bool,
+    /// Actuation model (`seed` or `knee`, PROBLEM.md §6).
+    pub actuation: String,
+    /// The task's options of PROBLEM.md §6, under their solution-file names.
+    pub options: crate::ocp::TaskOptions,
     /// One entry per solver, in the configured order.
     pub solvers: Vec<SolverTiming>,
     /// Native / IPOPT, where both ran.

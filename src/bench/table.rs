@@ -38,12 +38,33 @@ fn iterations(timing: &SolverTiming) -> String {
     }
 }
 
-fn options_suffix(task: &TaskBench) -> &'static str {
-    match (task.foot_clearance, task.unilateral) {
-        (false, false) => "",
-        (true, false) => " +fc",
-        (false, true) => " +uni",
-        (true, true) => " +fc+uni",
+/// The task's actuation (where not the paper's) and options, as a short suffix
+/// (`+knee+fc+uni+μ0.8+τ50,50+knee[lo,hi]`).
+fn options_suffix(task: &TaskBench) -> String {
+    let o = &task.options;
+    let mut out = String::new();
+    if task.actuation != "seed" {
+        out.push_str(&format!("+{}", task.actuation));
+    }
+    if o.foot_clearance {
+        out.push_str("+fc");
+    }
+    if o.unilateral {
+        out.push_str("+uni");
+    }
+    if let Some(mu) = o.friction {
+        out.push_str(&format!("+μ{mu}"));
+    }
+    if let Some([t1, t2]) = o.torque_limit {
+        out.push_str(&format!("+τ{t1},{t2}"));
+    }
+    if let Some([lo, hi]) = o.knee_range {
+        out.push_str(&format!("+knee[{lo},{hi}]"));
+    }
+    if out.is_empty() {
+        out
+    } else {
+        format!(" {out}")
     }
 }
 

@@ -66,12 +66,9 @@ pub struct BenchArgs {
     /// Iteration limit of every solve [default: each solver's own, 3000].
     #[arg(long, value_name = "N")]
     pub max_iter: Option<usize>,
-    /// Timing-table tasks with the foot above the ground in flight (p_f,y ≥ 0).
-    #[arg(long)]
-    pub foot_clearance: bool,
-    /// Timing-table tasks with unilateral contact (λ_y ≥ 0).
-    #[arg(long)]
-    pub unilateral: bool,
+    /// Physical-leg options (PROBLEM.md §6) of the timing-table tasks.
+    #[command(flatten)]
+    pub physics: super::physics::PhysicsArgs,
     /// Print the report as JSON (format hopper-bench/1, documented in `hopper::bench`)
     /// instead of the tables.
     #[arg(long)]
@@ -97,8 +94,7 @@ impl BenchArgs {
                 let mut task = builtin(name).with_context(|| {
                     format!("unknown task `{name}`; `hopper tasks` lists them (or `all`, `none`)")
                 })?;
-                task.options.foot_clearance = self.foot_clearance;
-                task.options.unilateral = self.unilateral;
+                self.physics.apply(&mut task)?;
                 Ok(task)
             })
             .collect()

@@ -2,6 +2,7 @@
 
 mod animate;
 mod bench;
+mod physics;
 mod plot;
 mod report;
 mod simulate;

@@ -23,12 +23,9 @@ pub struct ReportArgs {
     /// NLP solver, with the default options of `hopper solve`.
     #[arg(long, value_enum, default_value_t = SolverChoice::Native)]
     pub solver: SolverChoice,
-    /// Keep the foot above the ground (p_f,y ≥ 0) at every flight knot, in every task.
-    #[arg(long)]
-    pub foot_clearance: bool,
-    /// Unilateral contact (λ_y ≥ 0) at every stance step, in every task.
-    #[arg(long)]
-    pub unilateral: bool,
+    /// Physical-leg options (PROBLEM.md §6), added to every task.
+    #[command(flatten)]
+    pub physics: super::physics::PhysicsArgs,
     /// Iteration limit of each solve.
     #[arg(long, value_name = "N", default_value_t = 3000)]
     pub max_iter: usize,
@@ -46,8 +43,7 @@ impl ReportArgs {
             .map(|&name| {
                 let mut task =
                     builtin(name).with_context(|| format!("built-in task `{name}` is missing"))?;
-                task.options.foot_clearance = self.foot_clearance;
-                task.options.unilateral = self.unilateral;
+                self.physics.apply(&mut task)?;
                 Ok(task)
             })
             .collect()
@@ -59,12 +55,7 @@ impl ReportArgs {
         if self.solver == SolverChoice::Ipopt {
             cmd.push_str(" --solver ipopt");
         }
-        if self.foot_clearance {
-            cmd.push_str(" --foot-clearance");
-        }
-        if self.unilateral {
-            cmd.push_str(" --unilateral");
-        }
+        cmd.push_str(&self.physics.command_line());
         if self.max_iter != 3000 {
             cmd.push_str(&format!(" --max-iter {}", self.max_iter));
         }

@@ -44,12 +44,9 @@ pub struct SolveArgs {
     /// Print only the summary, not the iteration log.
     #[arg(long, short)]
     pub quiet: bool,
-    /// Keep the foot above the ground (p_f,y ≥ 0) at every flight knot.
-    #[arg(long)]
-    pub foot_clearance: bool,
-    /// Unilateral contact: the ground can only push (λ_y ≥ 0) at every stance step.
-    #[arg(long)]
-    pub unilateral: bool,
+    /// Physical-leg options (PROBLEM.md §6).
+    #[command(flatten)]
+    pub physics: super::physics::PhysicsArgs,
     /// Scaled overall optimality tolerance (IPOPT's `tol`).
     #[arg(long, default_value_t = 1e-8)]
     pub tol: f64,
@@ -93,8 +90,7 @@ impl SolveArgs {
                 let mut task = builtin(name).with_context(|| {
                     format!("unknown task `{name}`; `hopper tasks` lists them, or use `all`")
                 })?;
-                task.options.foot_clearance = self.foot_clearance;
-                task.options.unilateral = self.unilateral;
+                self.physics.apply(&mut task)?;
                 Ok(task)
             })
             .collect()
@@ -235,4 +231,7 @@ fn print_summary(task: &Task, o: &SolveOutcome) {
         r.dual_infeasibility,
         o.solve_seconds * 1e3
     );
+    if let Some(d) = &o.file.diagnostics {
+        println!("{:<13} {}", "", d.summary());
+    }
 }

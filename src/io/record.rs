@@ -6,7 +6,7 @@ use crate::io::{
     IoError, ParamsRecord, SOLUTION_FORMAT, SolutionFile, SolverRecord, WeightsRecord,
 };
 use crate::model::{Actuation, Control, Force, State};
-use crate::ocp::{Goal, Task, TaskOptions, Weights};
+use crate::ocp::{Diagnostics, Goal, Task, Weights, diagnostics};
 
 /// A trajectory as rows: states (N), controls (N−1), contact forces (N−1).
 #[derive(Debug, Clone, PartialEq)]
@@ -26,17 +26,14 @@ fn rows<const D: usize>(v: &[nalgebra::SVector<f64, D>]) -> Vec<[f64; D]> {
 /// The solution file of `task` with trajectory `traj` and solver record `solver`.
 pub fn solution_file(task: &Task, traj: &Trajectory, solver: SolverRecord) -> SolutionFile {
     let p = &task.params;
-    let mut options = BTreeMap::new();
-    if task.options.any() {
-        options.insert(
-            "foot_clearance".to_string(),
-            serde_json::Value::Bool(task.options.foot_clearance),
-        );
-        options.insert(
-            "unilateral".to_string(),
-            serde_json::Value::Bool(task.options.unilateral),
-        );
-    }
+    let diagnostics = diagnostics::evaluate(
+        p,
+        task.actuation,
+        &task.modes,
+        &traj.x,
+        &traj.u,
+        &traj.lambda,
+    );
     SolutionFile {
         format: SOLUTION_FORMAT.to_string(),
         task: task.name.clone(),
@@ -54,7 +51,8 @@ pub fn solution_file(task: &Task, traj: &Trajectory, solver: SolverRecord) -> So
             qn: task.weights.qn.to_vec(),
         },
         solver,
-        options: (!options.is_empty()).then_some(options),
+        options: task.options,
+        diagnostics: Some(diagnostics),
         extra: BTreeMap::new(),
     }
 }
@@ -66,27 +64,13 @@ fn fixed<const D: usize>(field: &str, v: &[f64]) -> Result<[f64; D], IoError> {
     })
 }
 
-fn option_flag(file: &SolutionFile, name: &str) -> Result<bool, IoError> {
-    match file.options.as_ref().and_then(|o| o.get(name)) {
-        None => Ok(false),
-        Some(serde_json::Value::Bool(b)) => Ok(*b),
-        Some(other) => Err(IoError::Invalid {
-            field: format!("options.{name}"),
-            reason: format!("expected true or false, found {other}"),
-        }),
-    }
-}
-
 /// Reconstructs the task a solution file was made for: its parameters, schedule, initial
 /// state, goal (with the components PROBLEM.md §4 constrains for its schedule), reference,
 /// weights and options. The `dynamics` task's zero-control condition is implied by its name.
 pub fn task_of(file: &SolutionFile) -> Result<Task, IoError> {
     file.validate()?;
     let r = &file.params;
-    let actuation = Actuation::from_name(&r.actuation).ok_or_else(|| IoError::Invalid {
-        field: "params.actuation".into(),
-        reason: format!("unknown actuation model \"{}\"", r.actuation),
-    })?;
+    let actuation = actuation_of(file)?;
     let params = r.params();
     params.validate().map_err(|e| IoError::Invalid {
         field: "params".into(),
@@ -97,6 +81,10 @@ pub fn task_of(file: &SolutionFile) -> Result<Task, IoError> {
         r: fixed("weights.R", &file.weights.r)?,
         qn: fixed("weights.QN", &file.weights.qn)?,
     };
+    file.options.validate().map_err(|e| IoError::Invalid {
+        field: "options".into(),
+        reason: e.to_string(),
+    })?;
     let goal = file
         .x_goal
         .map(|g| Goal::for_schedule(State::from(g), &file.modes));
@@ -111,10 +99,7 @@ pub fn task_of(file: &SolutionFile) -> Result<Task, IoError> {
         reference: file.reference.iter().map(|r| State::from(*r)).collect(),
         weights,
         zero_controls: file.task == "dynamics",
-        options: TaskOptions {
-            foot_clearance: option_flag(file, "foot_clearance")?,
-            unilateral: option_flag(file, "unilateral")?,
-        },
+        options: file.options,
     })
 }
 
@@ -125,4 +110,27 @@ pub fn trajectory_of(file: &SolutionFile) -> Trajectory {
         u: file.u.iter().map(|r| Control::from(*r)).collect(),
         lambda: file.lambda.iter().map(|r| Force::from(*r)).collect(),
     }
+}
+
+/// The diagnostics of a solution file's trajectory ([`crate::ocp::diagnostics`]), computed
+/// from its states, controls and forces (not read from its `diagnostics` object).
+pub fn diagnostics_of(file: &SolutionFile) -> Result<Diagnostics, IoError> {
+    file.validate()?;
+    let actuation = actuation_of(file)?;
+    let traj = trajectory_of(file);
+    Ok(diagnostics::evaluate(
+        &file.params.params(),
+        actuation,
+        &file.modes,
+        &traj.x,
+        &traj.u,
+        &traj.lambda,
+    ))
+}
+
+fn actuation_of(file: &SolutionFile) -> Result<Actuation, IoError> {
+    Actuation::from_name(&file.params.actuation).ok_or_else(|| IoError::Invalid {
+        field: "params.actuation".into(),
+        reason: format!("unknown actuation model \"{}\"", file.params.actuation),
+    })
 }

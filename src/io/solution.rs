@@ -13,6 +13,7 @@ use serde::{Deserialize, Serialize};
 use crate::io::IoError;
 use crate::model::Params;
 use crate::model::contact::Mode;
+use crate::ocp::{Diagnostics, TaskOptions};
 
 /// The value of the `format` field this version writes and reads.
 pub const SOLUTION_FORMAT: &str = "hopper-solution/1";
@@ -41,7 +42,8 @@ pub struct ParamsRecord {
     pub g: f64,
     /// Time step, s.
     pub h: f64,
-    /// Actuation model name (`"seed"` is PROBLEM.md §1's B).
+    /// Actuation model name: `"seed"` (PROBLEM.md §1's B, `u = [τ1, τ2]`) or `"knee"` (§6,
+    /// `u = [τa, τk]`).
     pub actuation: String,
 }
 
@@ -141,9 +143,14 @@ pub struct SolutionFile {
     pub weights: WeightsRecord,
     /// Solver record.
     pub solver: SolverRecord,
-    /// Task options beyond the paper (`foot_clearance`, `unilateral`, …), where any is set.
+    /// The options of PROBLEM.md §6 under their §7 names, every one present (off as `false`
+    /// or `null`); a file without the object has them all off.
+    #[serde(default)]
+    pub options: TaskOptions,
+    /// What the trajectory does physically ([`Diagnostics`]); written by every solve and
+    /// simulation, absent from files of older writers.
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub options: Option<BTreeMap<String, serde_json::Value>>,
+    pub diagnostics: Option<Diagnostics>,
     /// Fields this version does not know, kept as read.
     #[serde(flatten)]
     pub extra: BTreeMap<String, serde_json::Value>,

@@ -4,12 +4,14 @@
 
 mod constraints;
 pub mod cost;
+pub mod diagnostics;
 pub mod layout;
 pub mod problem;
 pub mod residuals;
 pub mod task;
 pub mod tasks;
 
+pub use diagnostics::Diagnostics;
 pub use problem::HopperNlp;
 pub use task::{Goal, Task, TaskOptions, Weights};
 

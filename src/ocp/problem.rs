@@ -2,14 +2,17 @@
 //!
 //! Decision vector: [`Layout`]. Constraints, in this row order: the initial state, then per
 //! family over all steps: dynamics, contact, zero controls (pure-dynamics task), the goal,
-//! and the inequality families of the task's options. Unilateral contact is a bound
-//! `λ_y ≥ 0` on the contact force of every step into stance. Structures are built once in
+//! and the inequality families of the task's options (foot clearance, friction cone, knee
+//! range). Unilateral contact is a bound `λ_y ≥ 0` on the contact force of every step into
+//! stance, a torque limit a bound on every control, and the knee actuation's ankle torque is
+//! fixed to zero on every step into flight. Structures are built once in
 //! [`HopperNlp::new`]; evaluation allocates nothing proportional to N beyond what it fills.
 
 use crate::model::step::{ImplicitEuler, jacobian_pattern};
 use crate::model::{Control, Force, Mode, State};
 use crate::ocp::constraints::{
-    ConstraintFamily, Contact, Dynamics, FootClearance, GoalState, InitialState, ZeroControls,
+    ConstraintFamily, Contact, Dynamics, FootClearance, FrictionCone, GoalState, InitialState,
+    KneeRange, ZeroControls,
 };
 use crate::ocp::cost::TrackingCost;
 use crate::ocp::layout::Layout;
@@ -77,6 +80,12 @@ impl HopperNlp {
                 task.params.l1,
                 &task.modes,
             )));
+        }
+        if let Some(mu) = task.options.friction {
+            families.push(Box::new(FrictionCone::new(layout, mu, &task.modes)));
+        }
+        if let Some(range) = task.options.knee_range {
+            families.push(Box::new(KneeRange { layout, range }));
         }
 
         let cost = TrackingCost::new(layout);
@@ -171,11 +180,21 @@ impl Nlp for HopperNlp {
     fn variable_bounds(&self, lower: &mut [f64], upper: &mut [f64]) {
         lower.fill(f64::NEG_INFINITY);
         upper.fill(f64::INFINITY);
-        if self.task.options.unilateral {
-            for k in 0..self.layout.steps() {
-                if self.task.modes[k + 1] == Mode::Stance {
-                    lower[self.layout.lambda(k) + 1] = 0.0;
+        let (task, l) = (&self.task, &self.layout);
+        for k in 0..l.steps() {
+            let arrival = task.modes[k + 1];
+            if task.options.unilateral && arrival == Mode::Stance {
+                lower[l.lambda(k) + 1] = 0.0;
+            }
+            if let Some(limit) = task.options.torque_limit {
+                for (i, t) in limit.into_iter().enumerate() {
+                    lower[l.u(k) + i] = -t;
+                    upper[l.u(k) + i] = t;
                 }
+            }
+            if let (Mode::Flight, Some(i)) = (arrival, task.actuation.ground_only_control()) {
+                lower[l.u(k) + i] = 0.0;
+                upper[l.u(k) + i] = 0.0;
             }
         }
     }

@@ -26,6 +26,16 @@ pub struct Residuals {
     pub foot_clearance: f64,
     /// Negative λ_y into stance (only with the unilateral option), N.
     pub unilateral: f64,
+    /// Excess `|λx| − μ λy` into stance (only with the friction option), N.
+    pub friction: f64,
+    /// Excess `|u_k,i| − τi,max` (only with the torque-limit option), N·m.
+    pub torque_limit: f64,
+    /// Distance of θ1 − θ2 outside `[lo, hi]` at knots 1 … N−1 (only with the knee-range
+    /// option), rad.
+    pub knee_range: f64,
+    /// |τa| on steps into flight (only with the knee actuation, whose ankle cannot push in
+    /// the air), N·m.
+    pub ankle_in_flight: f64,
 }
 
 impl Residuals {
@@ -39,13 +49,17 @@ impl Residuals {
             self.controls,
             self.foot_clearance,
             self.unilateral,
+            self.friction,
+            self.torque_limit,
+            self.knee_range,
+            self.ankle_in_flight,
         ]
         .into_iter()
         .fold(0.0, f64::max)
     }
 
     /// `(name, value)` of every family, for reports.
-    pub fn named(&self) -> [(&'static str, f64); 7] {
+    pub fn named(&self) -> [(&'static str, f64); 11] {
         [
             ("dynamics", self.dynamics),
             ("contact", self.contact),
@@ -54,6 +68,10 @@ impl Residuals {
             ("controls", self.controls),
             ("foot_clearance", self.foot_clearance),
             ("unilateral", self.unilateral),
+            ("friction", self.friction),
+            ("torque_limit", self.torque_limit),
+            ("knee_range", self.knee_range),
+            ("ankle_in_flight", self.ankle_in_flight),
         ]
     }
 }
@@ -81,8 +99,28 @@ pub fn evaluate(task: &Task, x: &[State], u: &[Control], lambda: &[Force]) -> Re
         if task.zero_controls {
             r.controls = r.controls.max(u[k].amax());
         }
-        if task.options.unilateral && task.modes[k + 1] == Mode::Stance {
+        let o = &task.options;
+        let into_stance = task.modes[k + 1] == Mode::Stance;
+        if o.unilateral && into_stance {
             r.unilateral = r.unilateral.max(-lambda[k][1]);
+        }
+        if let (Some(mu), true) = (o.friction, into_stance) {
+            let excess = lambda[k][0].abs() - mu * lambda[k][1];
+            r.friction = r.friction.max(excess);
+        }
+        if let Some(limit) = o.torque_limit {
+            for i in 0..2 {
+                r.torque_limit = r.torque_limit.max(u[k][i].abs() - limit[i]);
+            }
+        }
+        if let (Some(i), false) = (task.actuation.ground_only_control(), into_stance) {
+            r.ankle_in_flight = r.ankle_in_flight.max(u[k][i].abs());
+        }
+    }
+    if let Some([lo, hi]) = task.options.knee_range {
+        for xk in x.iter().skip(1) {
+            let knee = xk[2] - xk[3];
+            r.knee_range = r.knee_range.max(lo - knee).max(knee - hi);
         }
     }
     if let Some(x0) = x.first() {

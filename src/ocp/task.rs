@@ -75,19 +75,81 @@ impl Goal {
     }
 }
 
-/// Options beyond the paper (PROBLEM.md §6), each off by default.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+/// Options beyond the paper (PROBLEM.md §6), each independent and off by default. The serde
+/// names are those of the solution file's `options` object (§7) and of a task file's
+/// `[options]` table (§8).
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct TaskOptions {
-    /// Foot height p_f,y ≥ 0 at every flight knot.
-    pub foot_clearance: bool,
-    /// Unilateral contact λ_y ≥ 0 at every step into a stance knot.
+    /// Unilateral contact: λy ≥ 0 (N) on every step into a stance knot.
     pub unilateral: bool,
+    /// Coulomb friction coefficient μ > 0: `−μ λy ≤ λx ≤ μ λy` on every step into a stance
+    /// knot; `None` for no friction cone.
+    pub friction: Option<f64>,
+    /// Foot height p_f,y ≥ 0 (m) at every flight knot.
+    pub foot_clearance: bool,
+    /// Actuator limits `[τ1max, τ2max]` > 0 (N·m): `|u_k,i| ≤ τi,max` on every step, for the
+    /// controls of the task's actuation (`[τ1, τ2]` or `[τa, τk]`); `None` for no limit.
+    pub torque_limit: Option<[f64; 2]>,
+    /// Knee range `[lo, hi]` (rad, lo < hi): `lo ≤ θ1 − θ2 ≤ hi` at every knot but knot 0;
+    /// `None` for no range.
+    pub knee_range: Option<[f64; 2]>,
 }
 
 impl TaskOptions {
     /// Whether any option is set.
     pub fn any(&self) -> bool {
-        self.foot_clearance || self.unilateral
+        self.unilateral
+            || self.friction.is_some()
+            || self.foot_clearance
+            || self.torque_limit.is_some()
+            || self.knee_range.is_some()
+    }
+
+    /// The options of PROBLEM.md §6's four physical tasks: unilateral, μ = 0.8, foot
+    /// clearance, |τ| ≤ 50 N·m, no knee range.
+    pub fn physical() -> Self {
+        Self {
+            unilateral: true,
+            friction: Some(0.8),
+            foot_clearance: true,
+            torque_limit: Some([50.0, 50.0]),
+            knee_range: None,
+        }
+    }
+
+    /// Checks each option's domain: μ finite and positive, torque limits finite and
+    /// positive, a knee range finite with lo < hi. The error names the option.
+    pub fn validate(&self) -> Result<(), OcpError> {
+        let bad = |field: &str, reason: String| OcpError::InvalidTask {
+            field: format!("options.{field}"),
+            reason,
+        };
+        if let Some(mu) = self.friction {
+            if !mu.is_finite() || mu <= 0.0 {
+                return Err(bad(
+                    "friction",
+                    format!("μ must be finite and > 0, got {mu}"),
+                ));
+            }
+        }
+        if let Some(limit) = self.torque_limit {
+            if let Some(t) = limit.iter().find(|t| !t.is_finite() || **t <= 0.0) {
+                return Err(bad(
+                    "torque_limit",
+                    format!("each limit must be finite and > 0 N·m, got {t}"),
+                ));
+            }
+        }
+        if let Some([lo, hi]) = self.knee_range {
+            if !lo.is_finite() || !hi.is_finite() || lo >= hi {
+                return Err(bad(
+                    "knee_range",
+                    format!("need finite lo < hi (rad), got [{lo}, {hi}]"),
+                ));
+            }
+        }
+        Ok(())
     }
 }
 
@@ -144,6 +206,7 @@ impl Task {
         self.params
             .validate()
             .map_err(|e| bad("params", e.to_string()))?;
+        self.options.validate()?;
         let n = self.modes.len();
         if n < 2 {
             return Err(bad("modes", format!("need at least 2 knots, got {n}")));

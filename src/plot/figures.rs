@@ -18,7 +18,7 @@ pub const TRAJECTORY_STEM: &str = "trajectory";
 ///
 /// Four panels over time t (s): x and y of link 1's centre (m); θ1 and θ2 (rad, from +y,
 /// counter-clockwise positive); the contact force λx, λy on the foot (N); the torques τ1, τ2
-/// (N·m). The reference trajectory is overlaid dashed on the first two; forces and torques
+/// (τa, τk with the knee actuation; N·m). The reference trajectory is overlaid dashed on the first two; forces and torques
 /// are drawn constant over their step. Stance phases are shaded, and the title carries the
 /// task, solver status, iterations and cost.
 ///
@@ -104,12 +104,12 @@ fn trajectory_spec(sol: &SolutionFile) -> FigureSpec {
             &sol.lambda,
             [("λx", RED), ("λy", CYAN)],
         ),
-        step_panel(
-            "torques",
-            "torque [N·m]",
-            &sol.u,
-            [("τ1", BROWN), ("τ2", PINK)],
-        ),
+        step_panel("torques", "torque [N·m]", &sol.u, {
+            let [a, b] = crate::model::Actuation::from_name(&sol.params.actuation)
+                .unwrap_or_default()
+                .control_names();
+            [(a, BROWN), (b, PINK)]
+        }),
     ];
     FigureSpec {
         title: headline(sol),

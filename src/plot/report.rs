@@ -15,7 +15,6 @@ use crate::plot::animation_html::{
 };
 use crate::plot::compare::{COMPARE_STEM, write_solver_vs_simulator};
 use crate::plot::figures::{TRAJECTORY_STEM, write_figures};
-use crate::plot::kinematics::leg_points;
 use crate::plot::markup::{escape_html, num, slug};
 use crate::plot::series::checked;
 
@@ -41,41 +40,13 @@ pub const SOLUTION_FILE: &str = "solution.json";
 /// File name of each task's simulator replay in its report directory (when there is one).
 pub const REPLAY_FILE: &str = "simulation.json";
 
-/// The two facts of PROBLEM.md §6 that show whether a motion is physical.
-#[derive(Debug, Clone, Copy, PartialEq)]
-struct Physicality {
-    /// Lowest point of the leg over the flight knots, m, and which point it is (`foot`,
-    /// `knee` or `hip`; the links are straight, so the lowest point is one of their ends),
-    /// `None` without flight knots. Negative means the leg passes below the ground.
-    lowest_in_flight: Option<(f64, &'static str)>,
-    /// Smallest λy over the steps into stance knots, N (`None` without such steps);
-    /// negative means the ground pulls the foot down.
-    min_stance_lambda_y: Option<f64>,
-}
-
-fn physicality(sol: &SolutionFile) -> Physicality {
-    let lowest_in_flight = sol
-        .x
-        .iter()
-        .zip(&sol.modes)
-        .filter(|(_, m)| **m == crate::io::ModeName::Flight)
-        .flat_map(|(x, _)| {
-            let p = leg_points(&sol.params, &x[..4]);
-            [(p.foot[1], "foot"), (p.knee[1], "knee"), (p.hip[1], "hip")]
-        })
-        .reduce(|a, b| if b.0 < a.0 { b } else { a });
-    let min_stance_lambda_y = sol
-        .lambda
-        .iter()
-        .zip(&sol.modes[1..])
-        .filter(|(_, m)| **m == crate::io::ModeName::Stance)
-        .map(|(l, _)| l[1])
-        .reduce(f64::min);
-    Physicality {
-        lowest_in_flight,
-        min_stance_lambda_y,
-    }
-}
+/// Limits against which the report shades a plan that has no such option of its own: the
+/// friction coefficient and torque limit of PROBLEM.md §6's physical tasks.
+const REFERENCE_FRICTION: f64 = 0.8;
+/// See [`REFERENCE_FRICTION`]; N·m.
+const REFERENCE_TORQUE_LIMIT: f64 = 50.0;
+/// Tolerance of the shading: a value past its limit by less than this is not shaded.
+const SHADE_TOL: f64 = 1e-6;
 
 /// Writes `dir/index.html` and, per entry, a directory `dir/<task>/` (task name made
 /// file-safe, suffixed `-2`, `-3`, … if repeated) holding `solution.json`,
@@ -122,7 +93,7 @@ pub fn write_report(dir: &Path, entries: &[ReportEntry], note: &str) -> Result<P
             write_solver_vs_simulator(sol, replay, &out)?;
             replay.write(&out.join(REPLAY_FILE))?;
         }
-        summary.push_str(&summary_row(entry, &sub));
+        summary.push_str(&summary_row(entry, &sub)?);
         sections.push_str(&section(entry, &sub, i)?);
     }
     let body = if entries.is_empty() {
@@ -166,11 +137,15 @@ const INTRO: &str = "<p>Trajectories of the planar two-link hopper (PROBLEM.md):
 the optimized motion, drawn to scale, beside its time series (stance phases shaded, the \
 reference dashed), and the solver's figures of merit. Where the simulator replayed the \
 optimized controls, its trajectory is overlaid on the solver's (the paper's Fig. 3).</p>\n\
-<p>The last two columns are the signs of an unphysical motion (PROBLEM.md §6), shaded where \
-they show: a leg that passes below the ground in flight (negative height of its lowest point, \
-which is named) and a ground that pulls the foot down in stance (negative λy). The paper's \
-formulation allows both; <code>--foot-clearance --unilateral</code> forbid a foot below the \
-ground and a pulling ground (the knee and hip are not kept above it). The replay deviation is \
+<p>The last five columns tell what is physical (PROBLEM.md §6), shaded where a motion is not: \
+a leg that passes below the ground in flight (negative height of its lowest point, which is \
+named), a ground that pulls the foot down in stance (negative λy), a contact force outside \
+the friction cone (|λx|/λy above the task's μ, or 0.8 where the task has none), a torque \
+beyond the task's limit (or 50 N·m). The last column is the largest spread of angular \
+momentum about the centre of mass over a flight, relative to its size: a real leg conserves \
+it (knee actuation), the paper's actuation need not. The paper's formulation allows all of \
+these; <code>--actuation knee --unilateral --friction 0.8 --foot-clearance --torque-limit \
+50</code> forbid them (the knee and hip are not kept above the ground). The replay deviation is \
 the largest difference of any state component (m, rad, m/s, rad/s) between the solution and \
 the simulator's replay of its controls. A status other than converged is shaded red.</p>";
 
@@ -206,18 +181,39 @@ fn cell(text: &str, class: Option<&str>) -> String {
 /// The cells that the summary row and a section's facts share: status, iterations, cost,
 /// max constraint violation, dual infeasibility, solve time, replay deviation, lowest point
 /// in flight, smallest λy in stance.
-fn fact_cells(entry: &ReportEntry) -> String {
+fn fact_cells(entry: &ReportEntry) -> Result<String, PlotError> {
     let sol = &entry.solution;
     let s = &sol.solver;
-    let phys = physicality(sol);
+    let d = crate::io::diagnostics_of(sol).map_err(|source| PlotError::Solution {
+        which: "solution".into(),
+        source,
+    })?;
     let status_ok = matches!(s.status.as_str(), "converged" | "simulated");
-    let negative = |v: Option<f64>| v.is_some_and(|v| v < -1e-6).then_some("warn");
-    let lowest = phys.lowest_in_flight.map(|l| l.0);
-    let lowest_text = phys.lowest_in_flight.map_or_else(
+    let flag = |unphysical: bool| unphysical.then_some("warn");
+    let lowest = d.lowest_flight_point.as_ref();
+    let lowest_text = lowest.map_or_else(
         || "—".to_string(),
-        |(v, point)| format!("{} ({point})", num(v)),
+        |p| format!("{} ({})", num(p.height), p.point),
     );
-    [
+    let mu = sol.options.friction.unwrap_or(REFERENCE_FRICTION);
+    let limit = sol
+        .options
+        .torque_limit
+        .unwrap_or([REFERENCE_TORQUE_LIMIT; 2]);
+    let over_limit = (0..2).any(|i| d.max_abs_torque[i] > limit[i] + SHADE_TOL);
+    let torque_text = format!(
+        "{} {} / {} {}",
+        escape_html(&d.controls[0]),
+        num(d.max_abs_torque[0]),
+        escape_html(&d.controls[1]),
+        num(d.max_abs_torque[1])
+    );
+    let spread = d
+        .flights
+        .iter()
+        .filter_map(|f| f.spread_relative)
+        .reduce(f64::max);
+    Ok([
         cell(&escape_html(&s.status), (!status_ok).then_some("bad")),
         cell(
             &s.iterations
@@ -230,26 +226,40 @@ fn fact_cells(entry: &ReportEntry) -> String {
         cell(&opt(s.dual_infeasibility), None),
         cell(&opt(s.solve_seconds), None),
         cell(&opt(entry.replay_deviation), None),
-        cell(&lowest_text, negative(lowest)),
         cell(
-            &opt(phys.min_stance_lambda_y),
-            negative(phys.min_stance_lambda_y),
+            &lowest_text,
+            flag(lowest.is_some_and(|p| p.height < -SHADE_TOL)),
+        ),
+        cell(
+            &opt(d.min_stance_lambda_y),
+            flag(d.min_stance_lambda_y.is_some_and(|l| l < -SHADE_TOL)),
+        ),
+        cell(
+            &opt(d.max_friction_ratio),
+            flag(d.max_friction_ratio.is_some_and(|r| r > mu + SHADE_TOL)),
+        ),
+        cell(&torque_text, flag(over_limit)),
+        cell(
+            &spread.map_or_else(|| "—".into(), |r| format!("{:.2}%", 100.0 * r)),
+            None,
         ),
     ]
-    .concat()
+    .concat())
 }
 
 /// Header cells matching [`fact_cells`].
 const FACT_HEADERS: &str = "<th>status</th><th>iterations</th><th>cost</th>\
 <th>max constraint violation</th><th>dual infeasibility</th><th>solve time [s]</th>\
-<th>replay deviation</th><th>lowest point in flight [m]</th><th>smallest λy in stance [N]</th>";
+<th>replay deviation</th><th>lowest point in flight [m]</th><th>smallest λy in stance [N]</th>\
+<th>largest |λx|/λy in stance</th><th>largest |torque| [N·m]</th>\
+<th>angular momentum spread in flight</th>";
 
-fn summary_row(entry: &ReportEntry, sub: &str) -> String {
-    format!(
+fn summary_row(entry: &ReportEntry, sub: &str) -> Result<String, PlotError> {
+    Ok(format!(
         "<tr><td><a href=\"#task-{sub}\">{task}</a></td>{cells}</tr>\n",
         task = escape_html(&entry.solution.task),
-        cells = fact_cells(entry),
-    )
+        cells = fact_cells(entry)?,
+    ))
 }
 
 /// Actuation model, time step and any task options beyond the paper, as one line.
@@ -260,8 +270,24 @@ fn setup(sol: &SolutionFile) -> String {
         sol.params.h,
         sol.num_knots()
     );
-    if let Some(options) = sol.options.as_ref().filter(|o| !o.is_empty()) {
-        let list: Vec<String> = options.iter().map(|(k, v)| format!("{k} = {v}")).collect();
+    let o = &sol.options;
+    let mut list = Vec::new();
+    if o.unilateral {
+        list.push("unilateral = true".to_string());
+    }
+    if let Some(mu) = o.friction {
+        list.push(format!("friction = {mu}"));
+    }
+    if o.foot_clearance {
+        list.push("foot_clearance = true".to_string());
+    }
+    if let Some([t1, t2]) = o.torque_limit {
+        list.push(format!("torque_limit = [{t1}, {t2}]"));
+    }
+    if let Some([lo, hi]) = o.knee_range {
+        list.push(format!("knee_range = [{lo}, {hi}]"));
+    }
+    if !list.is_empty() {
         out.push_str(&format!("; options: {}", list.join(", ")));
     }
     out
@@ -307,6 +333,6 @@ fn section(entry: &ReportEntry, sub: &str, index: usize) -> Result<String, PlotE
         desc = escape_html(describe(&sol.task)),
         setup = escape_html(&setup(sol)),
         name = escape_html(&sol.solver.name),
-        cells = fact_cells(entry),
+        cells = fact_cells(entry)?,
     ))
 }

@@ -32,7 +32,9 @@ pub struct Rollout {
     pub modes: Vec<Mode>,
     /// State at every knot (N), `x[0]` the initial state.
     pub x: Vec<State>,
-    /// Controls of every step (N−1), N·m.
+    /// Controls that acted on every step (N−1), N·m: the given ones, except that a
+    /// ground-only control (the knee actuation's ankle torque τa) is zero on a step into
+    /// flight ([`Actuation::effective_control`]).
     pub u: Vec<Control>,
     /// Contact force of every step (N−1), N.
     pub lambda: Vec<Force>,
@@ -54,7 +56,9 @@ fn check_finite(what: impl Fn() -> String, values: &[f64]) -> Result<(), SimErro
 }
 
 /// Rolls out `x_init` over the mode schedule `modes` (N knots) with controls `u` (N−1
-/// steps), PROBLEM.md §3. Knot 0 must be in stance with its foot on the ground.
+/// steps), PROBLEM.md §3. Knot 0 must be in stance with its foot on the ground. With the
+/// knee actuation the ankle torque τa of a step into flight is taken as zero whatever `u`
+/// says (PROBLEM.md §6: the ankle has nothing to push on); [`Rollout::u`] holds what acted.
 pub fn simulate(
     params: &Params,
     actuation: Actuation,
@@ -105,7 +109,7 @@ pub fn simulate(
     let mut rollout = Rollout {
         modes: modes.to_vec(),
         x: Vec::with_capacity(n),
-        u: u.to_vec(),
+        u: Vec::with_capacity(n - 1),
         lambda: Vec::with_capacity(n - 1),
         newton_iterations: 0,
         max_newton_residual: 0.0,
@@ -113,8 +117,9 @@ pub fn simulate(
     };
     rollout.x.push(*x_init);
     let mut lambda_guess = Force::zeros();
-    for (k, uk) in u.iter().enumerate() {
+    for (k, requested) in u.iter().enumerate() {
         let xk = rollout.x[k];
+        let uk = &actuation.effective_control(requested, modes[k + 1]);
         let out = simulate_step(
             params,
             &scheme,
@@ -142,6 +147,7 @@ pub fn simulate(
         lambda_guess = out.lambda;
         rollout.x.push(out.x_next);
         rollout.lambda.push(out.lambda);
+        rollout.u.push(*uk);
     }
     Ok(rollout)
 }

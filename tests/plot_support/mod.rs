@@ -147,7 +147,8 @@ pub fn hop(
             max_constraint_violation: Some(1e-10),
             dual_infeasibility: Some(1e-9),
         },
-        options: None,
+        options: Default::default(),
+        diagnostics: None,
         extra: Default::default(),
     }
 }

@@ -6,15 +6,19 @@ mod clearance;
 mod contact;
 mod controls;
 mod dynamics;
+mod friction;
 mod goal;
 mod initial;
+mod knee_range;
 
 pub(crate) use clearance::FootClearance;
 pub(crate) use contact::Contact;
 pub(crate) use controls::ZeroControls;
 pub(crate) use dynamics::Dynamics;
+pub(crate) use friction::FrictionCone;
 pub(crate) use goal::GoalState;
 pub(crate) use initial::InitialState;
+pub(crate) use knee_range::KneeRange;
 
 use crate::solver::SparsityPattern;
 
