@@ -85,3 +85,81 @@ fn solve_rejects_what_it_cannot_do() {
     assert_eq!(out.status.code(), Some(1), "an unconverged solve exits 1");
     assert!(String::from_utf8_lossy(&out.stdout).contains("max_iterations"));
 }
+
+/// The physical leg of PROBLEM.md §6 from the command line: the back flip with knee
+/// actuation, unilateral contact, μ = 0.8, foot clearance and |τ| ≤ 50 N·m converges to
+/// IPOPT's optimum (25359.4797, measured with IPOPT 3.11) and verifies; the file records
+/// every option and the diagnostics, and they show the constraints hold.
+#[test]
+fn physical_back_flip_converges_and_records_options_and_diagnostics() {
+    let dir = std::env::temp_dir().join(format!("hopper-test-physical-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let out = hopper(&[
+        "solve",
+        "back-flip",
+        "--actuation",
+        "knee",
+        "--unilateral",
+        "--friction",
+        "0.8",
+        "--foot-clearance",
+        "--torque-limit",
+        "50",
+        "--quiet",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success(), "{stdout}");
+    assert!(stdout.contains("lowest in flight"), "{stdout}");
+    assert!(stdout.contains("max |τa|"), "{stdout}");
+    let json = dir.join("back-flip/solution.json");
+    let text = std::fs::read_to_string(&json).unwrap();
+    let raw: serde_json::Value = serde_json::from_str(&text).unwrap();
+    assert_eq!(raw["params"]["actuation"], "knee");
+    let o = &raw["options"];
+    assert_eq!(o["unilateral"], true);
+    assert_eq!(o["friction"], 0.8);
+    assert_eq!(o["foot_clearance"], true);
+    assert_eq!(o["torque_limit"], serde_json::json!([50.0, 50.0]));
+    assert_eq!(o["knee_range"], serde_json::Value::Null);
+    let file = SolutionFile::read(&json).unwrap();
+    let cost = file.solver.cost.unwrap();
+    assert!((cost - 25359.4797).abs() < 1e-3, "cost {cost}");
+    let d = file.diagnostics.as_ref().expect("diagnostics");
+    assert!(d.min_flight_foot_height.unwrap() >= -1e-9);
+    assert!(d.min_stance_lambda_y.unwrap() >= -1e-9);
+    assert!(d.max_friction_ratio.unwrap() <= 0.8 + 1e-9);
+    assert!(d.max_abs_torque.iter().all(|t| *t <= 50.0 + 1e-9));
+    assert_eq!(d.flights.len(), 1);
+    assert_eq!(d.flights[0].take_off_knot, 29);
+    assert_eq!(d.flights[0].landing_knot, Some(80));
+    let v = hopper(&["verify", json.to_str().unwrap()]);
+    let vout = String::from_utf8_lossy(&v.stdout);
+    assert!(v.status.success(), "{vout}");
+    for check in ["unilateral", "friction", "torque_limit", "ankle_in_flight"] {
+        assert!(vout.contains(check), "{vout}");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// Out-of-domain physical options: exit status 2 and one message naming the flag.
+#[test]
+fn bad_physical_options_are_refused() {
+    for (args, flag) in [
+        (&["--friction", "0"][..], "--friction"),
+        (&["--friction", "nan"][..], "--friction"),
+        (&["--torque-limit", "-5"][..], "--torque-limit"),
+        (&["--torque-limit", "10,x"][..], "--torque-limit"),
+        (&["--knee-range", "2,1"][..], "--knee-range"),
+        (&["--knee-range", "1"][..], "--knee-range"),
+        (&["--actuation", "ankle"][..], "--actuation"),
+    ] {
+        let mut all = vec!["solve", "vertical-hop"];
+        all.extend_from_slice(args);
+        let out = hopper(&all);
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {stderr}");
+        assert!(stderr.contains(flag), "{args:?}: {stderr}");
+    }
+}

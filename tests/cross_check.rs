@@ -1,6 +1,9 @@
-//! Cross-check of the two NLP backends on the tasks of PROBLEM.md §5: the native
-//! interior-point method and IPOPT must both converge to the §4 tolerance and find the
-//! same optimum — the same cost to 1e-6 (relative) and the same trajectory to 1e-5.
+//! Cross-check of the two NLP backends on the tasks of PROBLEM.md §5 (and on two of them
+//! with the physical leg of §6): the native interior-point method and IPOPT, each with the
+//! options `hopper solve` uses by default (constraint tolerance 1e-11), must both converge
+//! to the §4 tolerance and find the same optimum — the same cost to 1e-6 (relative) and the
+//! same trajectory to 1e-5. (With a constraint tolerance of only 1e-8 the physical back
+//! flip's two optima differ by 1.7e-5 in x: its optimum is flat along some directions.)
 //!
 //! Trajectory distances are ∞-norms over every knot and component. States are compared in
 //! their own units (m, rad, m/s, rad/s). Controls and contact forces, whose magnitudes
@@ -12,16 +15,14 @@
 //! the trajectory ([`hopper::ocp::residuals`]) must be ≤ 1e-8, and ‖∇f + Jᵀy − z_L + z_U‖∞,
 //! recomputed from the NLP at the returned x, y, z, ≤ 1e-6; the status must be
 //! `converged`.
-//!
-//! The front flip is expected to fail while the native solver lands in a worse local
-//! minimum (cost ≈ 39,887 against IPOPT's 27,751); the test is not weakened for it.
 #![cfg(feature = "ipopt")]
 
+use hopper::model::Actuation;
 use hopper::ocp::tasks::builtin;
-use hopper::ocp::{HopperNlp, Task};
-use hopper::pipeline::{Backend, SolveOutcome, solve_task};
-use hopper::solver::ipm::IpmOptions;
-use hopper::solver::ipopt::IpoptOptions;
+use hopper::ocp::{HopperNlp, Task, TaskOptions};
+use hopper::pipeline::{
+    Backend, SolveOutcome, default_ipopt_options, default_native_options, solve_task,
+};
 use hopper::solver::{Nlp, SolveResult, SolveStatus};
 
 /// §4: largest constraint residual at convergence.
@@ -33,11 +34,20 @@ const COST_TOL: f64 = 1e-6;
 /// Agreement of the trajectories (∞-norm, scaled as the module documentation says).
 const TRAJECTORY_TOL: f64 = 1e-5;
 
-fn task(name: &str, foot_clearance: bool, unilateral: bool) -> Task {
+fn task(name: &str, actuation: Actuation, options: TaskOptions) -> Task {
     let mut task = builtin(name).unwrap_or_else(|| panic!("built-in task {name}"));
-    task.options.foot_clearance = foot_clearance;
-    task.options.unilateral = unilateral;
+    task.actuation = actuation;
+    task.options = options;
     task
+}
+
+/// Foot clearance and unilateral contact, as the paper's hops are cross-checked with.
+fn clearance_unilateral(foot_clearance: bool, unilateral: bool) -> TaskOptions {
+    TaskOptions {
+        foot_clearance,
+        unilateral,
+        ..TaskOptions::default()
+    }
 }
 
 /// ‖∇f + Jᵀy − z_L + z_U‖∞ at the result, from the NLP's own derivatives.
@@ -88,12 +98,24 @@ fn distance<const D: usize>(a: &[[f64; D]], b: &[[f64; D]], scale: f64) -> f64 {
 }
 
 fn cross_check(name: &str, foot_clearance: bool, unilateral: bool) {
-    let task = task(name, foot_clearance, unilateral);
-    let label = format!("{name} (foot clearance {foot_clearance}, unilateral {unilateral})");
+    cross_check_task(task(
+        name,
+        Actuation::Seed,
+        clearance_unilateral(foot_clearance, unilateral),
+    ));
+}
+
+fn cross_check_task(task: Task) {
+    let label = format!(
+        "{} (actuation {}, options {:?})",
+        task.name,
+        task.actuation.name(),
+        task.options
+    );
     let nlp = HopperNlp::new(task.clone()).expect("valid task");
-    let native = solve_task(&task, &Backend::Native(IpmOptions::default()), None)
+    let native = solve_task(&task, &Backend::Native(default_native_options()), None)
         .expect("native solve runs");
-    let ipopt = solve_task(&task, &Backend::Ipopt(IpoptOptions::default()), None)
+    let ipopt = solve_task(&task, &Backend::Ipopt(default_ipopt_options()), None)
         .expect("IPOPT solve runs");
     assert_converged(&format!("{label}, native"), &nlp, &native);
     assert_converged(&format!("{label}, IPOPT"), &nlp, &ipopt);
@@ -176,4 +198,21 @@ fn forward_hop_with_foot_clearance() {
 #[test]
 fn forward_hop_with_unilateral_contact() {
     cross_check("forward-hop", false, true);
+}
+
+/// PROBLEM.md §6's physical leg on the paper's back flip: knee actuation, unilateral
+/// contact, μ = 0.8, foot clearance, |τ| ≤ 50 N·m (IPOPT: cost 25359.4797).
+#[test]
+fn back_flip_physical_leg() {
+    cross_check_task(task("back-flip", Actuation::Knee, TaskOptions::physical()));
+}
+
+/// The same options on the forward hop (IPOPT: cost 6823.9358).
+#[test]
+fn forward_hop_physical_leg() {
+    cross_check_task(task(
+        "forward-hop",
+        Actuation::Knee,
+        TaskOptions::physical(),
+    ));
 }

@@ -165,6 +165,10 @@ fn signs_of_an_unphysical_motion_are_measured_and_flagged() {
         }
     }
     sol.lambda[35][1] = -321.5;
+    // Outside a μ = 0.8 cone (the report's reference where a task has no friction option),
+    // and a torque beyond the reference 50 N·m limit.
+    sol.lambda[36] = [300.0, 100.0];
+    sol.u[3][0] = 80.0;
     // Independently of the crate: the lowest of foot, knee and hip over the flight knots.
     let (mut lowest, mut which) = (f64::INFINITY, "");
     for k in (0..sol.num_knots()).filter(|&k| sol.modes[k] == hopper::io::ModeName::Flight) {
@@ -198,27 +202,53 @@ fn signs_of_an_unphysical_motion_are_measured_and_flagged() {
     let dir = out_dir("report_physicality");
     let html = std::fs::read_to_string(write_report(&dir, &entries, "").unwrap()).unwrap();
     let cells = summary_cells(&html, "vertical-hop");
-    let n = cells.len();
-    assert_eq!(n, 9, "{cells:?}");
-    let shown: f64 = cells[n - 2]
+    assert_eq!(cells.len(), 12, "{cells:?}");
+    // status … replay deviation, then lowest point, smallest λy, |λx|/λy, torques, L spread.
+    let (low, ly, ratio, torque) = (7, 8, 9, 10);
+    let shown: f64 = cells[low]
         .trim_start_matches(" class=\"warn\">")
         .split(' ')
         .next()
         .unwrap()
         .parse()
         .unwrap();
-    assert!(cells[n - 2].starts_with(" class=\"warn\">"), "{cells:?}");
-    assert!(cells[n - 2].ends_with("(foot)"), "{cells:?}");
+    assert!(cells[low].starts_with(" class=\"warn\">"), "{cells:?}");
+    assert!(cells[low].ends_with("(foot)"), "{cells:?}");
     assert!(
         (shown - lowest).abs() < 1e-3 * lowest.abs(),
         "{shown} vs {lowest}"
     );
-    assert_eq!(cells[n - 1], " class=\"warn\">-321.5");
-    // The clean hop: its flight foot is lifted, its ground pushes; nothing is flagged.
+    assert_eq!(cells[ly], " class=\"warn\">-321.5");
+    assert_eq!(cells[ratio], " class=\"warn\">3.000", "{cells:?}");
+    assert!(
+        cells[torque].starts_with(" class=\"warn\">τ1 80.00"),
+        "{cells:?}"
+    );
+    // The clean hop: its flight foot is lifted, its ground pushes inside the cone, its
+    // torques are small; nothing is flagged.
     let cells = summary_cells(&html, "clean-hop");
-    assert!(!cells[n - 2].contains("warn") && !cells[n - 1].contains("warn"));
-    assert!(cells[n - 2].starts_with('>') && cells[n - 1].starts_with('>'));
-    assert!(!cells[n - 2][1..].starts_with('-') && !cells[n - 1][1..].starts_with('-'));
+    for c in [low, ly, ratio, torque] {
+        assert!(cells[c].starts_with('>'), "{cells:?}");
+    }
+    assert!(!cells[low][1..].starts_with('-') && !cells[ly][1..].starts_with('-'));
+    // With the task's own limits the same forces and torques are allowed.
+    let mut allowed = sol.clone();
+    allowed.task = "allowed-hop".into();
+    allowed.options.friction = Some(4.0);
+    allowed.options.torque_limit = Some([100.0, 100.0]);
+    let dir = out_dir("report_physicality_limits");
+    let entry = ReportEntry {
+        solution: allowed,
+        replay: None,
+        replay_deviation: None,
+        notes: Vec::new(),
+    };
+    let limits = std::fs::read_to_string(write_report(&dir, &[entry], "").unwrap()).unwrap();
+    let cells = summary_cells(&limits, "allowed-hop");
+    assert!(
+        cells[ratio].starts_with('>') && cells[torque].starts_with('>'),
+        "{cells:?}"
+    );
     // Notes are shown, escaped, in their task's section only.
     assert_eq!(html.matches("class=\"remark\"").count(), 1);
     assert!(html.contains("The simulator could not replay &lt;this&gt;."));

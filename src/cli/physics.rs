@@ -34,14 +34,14 @@ pub struct PhysicsArgs {
     #[arg(long)]
     pub unilateral: bool,
     /// Friction cone −μ·λy ≤ λx ≤ μ·λy with coefficient MU > 0 on every step into stance.
-    #[arg(long, value_name = "MU")]
+    #[arg(long, value_name = "MU", value_parser = parse_positive, allow_hyphen_values = true)]
     pub friction: Option<f64>,
     /// Keep the foot above the ground (p_f,y ≥ 0) at every flight knot.
     #[arg(long)]
     pub foot_clearance: bool,
     /// Torque limit |u_i| ≤ T N·m on both controls, or T1,T2 for each (the controls of the
     /// actuation: τ1, τ2 or τa, τk).
-    #[arg(long, value_name = "T|T1,T2", value_parser = parse_torque_limit)]
+    #[arg(long, value_name = "T|T1,T2", value_parser = parse_torque_limit, allow_hyphen_values = true)]
     pub torque_limit: Option<[f64; 2]>,
     /// Knee range LO ≤ θ1 − θ2 ≤ HI (rad) at every knot but the first.
     #[arg(long, value_name = "LO,HI", value_parser = parse_pair, allow_hyphen_values = true)]
@@ -102,6 +102,16 @@ fn number(text: &str) -> Result<f64, String> {
         Ok(v)
     } else {
         Err(format!("`{text}` is not finite"))
+    }
+}
+
+/// A finite number > 0.
+fn parse_positive(text: &str) -> Result<f64, String> {
+    let v = number(text)?;
+    if v > 0.0 {
+        Ok(v)
+    } else {
+        Err(format!("must be > 0, got {v}"))
     }
 }
 
