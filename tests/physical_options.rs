@@ -7,6 +7,8 @@
 //!
 //! The native solver runs always; IPOPT with `--features ipopt`.
 
+#![allow(clippy::needless_range_loop)]
+
 use hopper::model::{Actuation, Mode};
 use hopper::ocp::tasks::builtin;
 use hopper::ocp::{HopperNlp, Task, TaskOptions};
