@@ -47,12 +47,14 @@ proptest! {
     #![proptest_config(ProptestConfig::with_cases(64))]
 
     #[test]
-    fn step_jacobian_matches_finite_differences(z in z_strategy(), h in 0.001..0.05f64) {
+    fn step_jacobian_matches_finite_differences(
+        z in z_strategy(), h in 0.001..0.05f64, actuation in prop::sample::select(Actuation::ALL.to_vec()),
+    ) {
         let p = Params::default().with_time_step(h);
-        let scheme = ImplicitEuler::new(&p, Actuation::Seed);
+        let scheme = ImplicitEuler::new(&p, actuation);
         let (x, x1, u, l) = split(&z);
         let jac = scheme.jacobian(&StepPoint { x: &x, x_next: &x1, u: &u, lambda: &l });
-        let pattern = jacobian_pattern(&Actuation::Seed.input_matrix());
+        let pattern = jacobian_pattern(&actuation.input_matrix());
         for j in 0..STEP_VARS {
             let mut zp = z;
             let mut zm = z;
@@ -71,9 +73,10 @@ proptest! {
     #[test]
     fn step_hessian_matches_finite_differences_and_its_pattern(
         z in z_strategy(), y in prop::array::uniform8(-2.0..2.0f64), h in 0.001..0.05f64,
+        actuation in prop::sample::select(Actuation::ALL.to_vec()),
     ) {
         let p = Params::default().with_time_step(h);
-        let scheme = ImplicitEuler::new(&p, Actuation::Seed);
+        let scheme = ImplicitEuler::new(&p, actuation);
         let y = State::from(y);
         let (x, x1, u, l) = split(&z);
         let hess = scheme.weighted_hessian(&StepPoint { x: &x, x_next: &x1, u: &u, lambda: &l }, &y);

@@ -149,6 +149,23 @@ fn derivatives_with_physical_options_match_finite_differences() {
     random_points(&short_hop(true, true), 4);
 }
 
+/// The knee actuation with every option of PROBLEM.md §6 (friction cone, torque limits and
+/// knee range as well as clearance and unilateral contact).
+#[test]
+fn derivatives_of_the_physical_leg_match_finite_differences() {
+    let mut task = short_hop(true, true).task().clone();
+    task.actuation = hopper::model::Actuation::Knee;
+    task.options.friction = Some(0.8);
+    task.options.torque_limit = Some([50.0, 40.0]);
+    task.options.knee_range = Some([0.2, 2.5]);
+    let nlp = HopperNlp::new(task).unwrap();
+    let names: Vec<&str> = nlp.constraint_blocks().iter().map(|b| b.0).collect();
+    for family in ["foot_clearance", "friction", "knee_range"] {
+        assert!(names.contains(&family), "{names:?}");
+    }
+    random_points(&nlp, 4);
+}
+
 #[test]
 fn dynamics_task_derivatives_match_finite_differences() {
     let mut task = tasks::builtin("dynamics").unwrap();

@@ -184,10 +184,7 @@ fn cell(text: &str, class: Option<&str>) -> String {
 fn fact_cells(entry: &ReportEntry) -> Result<String, PlotError> {
     let sol = &entry.solution;
     let s = &sol.solver;
-    let d = crate::io::diagnostics_of(sol).map_err(|source| PlotError::Solution {
-        which: "solution".into(),
-        source,
-    })?;
+    let d = diagnostics(sol)?;
     let status_ok = matches!(s.status.as_str(), "converged" | "simulated");
     let flag = |unphysical: bool| unphysical.then_some("warn");
     let lowest = d.lowest_flight_point.as_ref();
@@ -245,6 +242,14 @@ fn fact_cells(entry: &ReportEntry) -> Result<String, PlotError> {
         ),
     ]
     .concat())
+}
+
+/// The diagnostics of a solution's trajectory, recomputed from it.
+fn diagnostics(sol: &SolutionFile) -> Result<crate::ocp::Diagnostics, PlotError> {
+    crate::io::diagnostics_of(sol).map_err(|source| PlotError::Solution {
+        which: "solution".into(),
+        source,
+    })
 }
 
 /// Header cells matching [`fact_cells`].
@@ -322,6 +327,7 @@ fn section(entry: &ReportEntry, sub: &str, index: usize) -> Result<String, PlotE
         .collect();
     Ok(format!(
         "<h2 id=\"task-{sub}\">{task}</h2>\n<p>{desc}</p>\n<p class=\"setup\">{setup}</p>\n\
+         <p class=\"setup\">diagnostics: {diagnostics}</p>\n\
          <table class=\"facts\"><tr><th>solver</th>{FACT_HEADERS}</tr>\n\
          <tr><td>{name}</td>{cells}</tr></table>\n{notes}\
          {player}\n<p class=\"links\"><a href=\"{sub}/{HTML_FILE}\">player page</a> · \
@@ -332,6 +338,7 @@ fn section(entry: &ReportEntry, sub: &str, index: usize) -> Result<String, PlotE
         task = escape_html(&sol.task),
         desc = escape_html(describe(&sol.task)),
         setup = escape_html(&setup(sol)),
+        diagnostics = escape_html(&diagnostics(sol)?.summary()),
         name = escape_html(&sol.solver.name),
         cells = fact_cells(entry)?,
     ))
