@@ -41,6 +41,12 @@ pub struct Simulation {
 /// whose reference is the task's reference.
 pub fn simulate_task(task: &Task, controls: &[Control]) -> Result<Simulation, PipelineError> {
     task.validate()?;
+    // The simulator integrates implicit Euler, whatever the task's transcription: the
+    // rollout is recorded as such.
+    let task = &Task {
+        scheme: crate::ocp::Scheme::ImplicitEuler,
+        ..task.clone()
+    };
     let rollout = simulate(
         &task.params,
         task.actuation,
@@ -53,8 +59,10 @@ pub fn simulate_task(task: &Task, controls: &[Control]) -> Result<Simulation, Pi
         x: rollout.x.clone(),
         u: rollout.u.clone(),
         lambda: rollout.lambda.clone(),
+        x_mid: Vec::new(),
+        nu: Vec::new(),
     };
-    let res = residuals::evaluate(task, &traj.x, &traj.u, &traj.lambda);
+    let res = residuals::evaluate(task, &traj);
     // The simulator satisfies dynamics, contact and the initial state; a goal is not its
     // business, so its violation is not reported as a constraint violation.
     let violation = res.dynamics.max(res.contact).max(res.initial);
@@ -189,9 +197,8 @@ pub fn solve_task(
         }
     };
     let solve_seconds = start.elapsed().as_secs_f64();
-    let (x, u, lambda) = nlp.unpack(&result.x);
-    let res = residuals::evaluate(task, &x, &u, &lambda);
-    let traj = Trajectory { x, u, lambda };
+    let traj = nlp.unpack(&result.x);
+    let res = residuals::evaluate(task, &traj);
     let record = SolverRecord {
         name: backend.name().into(),
         status: result.status.as_str().into(),

@@ -79,7 +79,7 @@ pub fn verify(
 ) -> Result<VerifyReport, PipelineError> {
     let task = task_of(file)?;
     let traj = trajectory_of(file);
-    let residuals = residuals::evaluate(&task, &traj.x, &traj.u, &traj.lambda);
+    let residuals = residuals::evaluate(&task, &traj);
     let cost = trajectory_cost(&task, &traj.x, &traj.u);
     let replay_deviation = match replay(file) {
         Ok(sim) => Ok(sim

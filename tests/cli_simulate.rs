@@ -67,7 +67,7 @@ fn simulate_dynamics_writes_a_valid_solution_file() {
 
     let task = task_of(&file).unwrap();
     let traj = trajectory_of(&file);
-    let res = residuals::evaluate(&task, &traj.x, &traj.u, &traj.lambda);
+    let res = residuals::evaluate(&task, &traj);
     assert!(res.dynamics <= 1e-10, "{res:?}");
     assert!(
         res.contact <= 1e-10 && res.initial == 0.0 && res.controls == 0.0,

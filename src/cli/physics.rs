@@ -3,7 +3,7 @@
 
 use clap::{Args, ValueEnum};
 use hopper::model::Actuation;
-use hopper::ocp::Task;
+use hopper::ocp::{Scheme, Task};
 
 /// Actuation model.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -24,9 +24,32 @@ impl From<ActuationChoice> for Actuation {
     }
 }
 
-/// Physical-leg flags (PROBLEM.md §6): each adds its constraint to every task solved.
+/// Transcription scheme.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum SchemeChoice {
+    /// Backward Euler (PROBLEM.md §2; the paper's).
+    ImplicitEuler,
+    /// Separated Hermite–Simpson with a flown landing and a velocity projection (§9).
+    HermiteSimpson,
+}
+
+impl From<SchemeChoice> for Scheme {
+    fn from(c: SchemeChoice) -> Self {
+        match c {
+            SchemeChoice::ImplicitEuler => Scheme::ImplicitEuler,
+            SchemeChoice::HermiteSimpson => Scheme::HermiteSimpson,
+        }
+    }
+}
+
+/// Physical-leg flags (PROBLEM.md §6), each adding its constraint to every task solved, and
+/// the transcription scheme (§9).
 #[derive(Debug, Clone, Default, Args)]
 pub struct PhysicsArgs {
+    /// Transcription of the dynamics (default: the task's own; the paper's tasks use
+    /// implicit-euler, the physical ones hermite-simpson).
+    #[arg(long, value_enum)]
+    pub scheme: Option<SchemeChoice>,
     /// Actuation model (default: the task's own; the paper's tasks use `seed`).
     #[arg(long, value_enum)]
     pub actuation: Option<ActuationChoice>,
@@ -55,6 +78,9 @@ impl PhysicsArgs {
         if let Some(a) = self.actuation {
             task.actuation = a.into();
         }
+        if let Some(s) = self.scheme {
+            task.scheme = s.into();
+        }
         let o = &mut task.options;
         o.unilateral |= self.unilateral;
         o.foot_clearance |= self.foot_clearance;
@@ -68,6 +94,9 @@ impl PhysicsArgs {
     /// The flags as they would be typed, for a reproducible command line.
     pub fn command_line(&self) -> String {
         let mut out = String::new();
+        if let Some(s) = self.scheme {
+            out.push_str(&format!(" --scheme {}", Scheme::from(s).name()));
+        }
         if let Some(a) = self.actuation {
             out.push_str(match a {
                 ActuationChoice::Seed => " --actuation seed",

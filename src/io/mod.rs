@@ -4,7 +4,8 @@ pub mod csv;
 pub mod record;
 pub mod solution;
 
-pub use record::{Trajectory, diagnostics_of, solution_file, task_of, trajectory_of};
+pub use crate::ocp::Trajectory;
+pub use record::{diagnostics_of, solution_file, task_of, trajectory_of};
 pub use solution::{
     ModeName, ParamsRecord, SOLUTION_FORMAT, SolutionFile, SolverRecord, WeightsRecord,
 };

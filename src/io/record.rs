@@ -6,18 +6,7 @@ use crate::io::{
     IoError, ParamsRecord, SOLUTION_FORMAT, SolutionFile, SolverRecord, WeightsRecord,
 };
 use crate::model::{Actuation, Control, Force, State};
-use crate::ocp::{Diagnostics, Goal, Task, Weights, diagnostics};
-
-/// A trajectory as rows: states (N), controls (N−1), contact forces (N−1).
-#[derive(Debug, Clone, PartialEq)]
-pub struct Trajectory {
-    /// States at the knots.
-    pub x: Vec<State>,
-    /// Controls of the steps, N·m.
-    pub u: Vec<Control>,
-    /// Contact forces of the steps, N.
-    pub lambda: Vec<Force>,
-}
+use crate::ocp::{Diagnostics, Goal, Scheme, Task, Trajectory, Weights, diagnostics};
 
 fn rows<const D: usize>(v: &[nalgebra::SVector<f64, D>]) -> Vec<[f64; D]> {
     v.iter().map(|r| (*r).into()).collect()
@@ -37,12 +26,14 @@ pub fn solution_file(task: &Task, traj: &Trajectory, solver: SolverRecord) -> So
     SolutionFile {
         format: SOLUTION_FORMAT.to_string(),
         task: task.name.clone(),
-        params: ParamsRecord::new(p, task.actuation.name()),
+        params: ParamsRecord::new(p, task.actuation.name(), task.scheme),
         modes: task.modes.clone(),
         x: rows(&traj.x),
         u: rows(&traj.u),
         lambda: rows(&traj.lambda),
         reference: rows(&task.reference),
+        x_mid: (task.scheme == Scheme::HermiteSimpson).then(|| rows(&traj.x_mid)),
+        nu: (task.scheme == Scheme::HermiteSimpson).then(|| rows(&traj.nu)),
         x_init: task.x_init.into(),
         x_goal: task.goal.as_ref().map(|g| g.state.into()),
         weights: WeightsRecord {
@@ -93,6 +84,7 @@ pub fn task_of(file: &SolutionFile) -> Result<Task, IoError> {
         description: String::new(),
         params,
         actuation,
+        scheme: r.scheme,
         modes: file.modes.clone(),
         x_init: State::from(file.x_init),
         goal,
@@ -109,6 +101,13 @@ pub fn trajectory_of(file: &SolutionFile) -> Trajectory {
         x: file.x.iter().map(|r| State::from(*r)).collect(),
         u: file.u.iter().map(|r| Control::from(*r)).collect(),
         lambda: file.lambda.iter().map(|r| Force::from(*r)).collect(),
+        x_mid: file
+            .x_mid
+            .iter()
+            .flatten()
+            .map(|r| State::from(*r))
+            .collect(),
+        nu: file.nu.iter().flatten().map(|r| Force::from(*r)).collect(),
     }
 }
 

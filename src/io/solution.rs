@@ -13,7 +13,7 @@ use serde::{Deserialize, Serialize};
 use crate::io::IoError;
 use crate::model::Params;
 use crate::model::contact::Mode;
-use crate::ocp::{Diagnostics, TaskOptions};
+use crate::ocp::{Diagnostics, Scheme, TaskOptions};
 
 /// The value of the `format` field this version writes and reads.
 pub const SOLUTION_FORMAT: &str = "hopper-solution/1";
@@ -45,11 +45,16 @@ pub struct ParamsRecord {
     /// Actuation model name: `"seed"` (PROBLEM.md §1's B, `u = [τ1, τ2]`) or `"knee"` (§6,
     /// `u = [τa, τk]`).
     pub actuation: String,
+    /// Transcription scheme (`implicit-euler`, or `hermite-simpson` of PROBLEM.md §9); a
+    /// file without it is `implicit-euler`.
+    #[serde(default)]
+    pub scheme: Scheme,
 }
 
 impl ParamsRecord {
-    /// The record of model parameters `p` with the actuation model named `actuation`.
-    pub fn new(p: &Params, actuation: &str) -> Self {
+    /// The record of model parameters `p` with the actuation model named `actuation` and
+    /// the scheme `scheme`.
+    pub fn new(p: &Params, actuation: &str, scheme: Scheme) -> Self {
         Self {
             m1: p.m1,
             m2: p.m2,
@@ -60,6 +65,7 @@ impl ParamsRecord {
             g: p.g,
             h: p.h,
             actuation: actuation.to_string(),
+            scheme,
         }
     }
 
@@ -135,6 +141,14 @@ pub struct SolutionFile {
     pub lambda: Vec<[f64; 2]>,
     /// Reference trajectory (N × 8).
     pub reference: Vec<[f64; 8]>,
+    /// Hermite–Simpson collocation states z_k (N−1 × 8, PROBLEM.md §9); absent for
+    /// implicit Euler.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub x_mid: Option<Vec<[f64; 8]>>,
+    /// Hermite–Simpson velocity corrections ν_k (N−1 × 2, N·s; zero rows where a step has
+    /// none); absent for implicit Euler.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub nu: Option<Vec<[f64; 2]>>,
     /// Initial state.
     pub x_init: [f64; 8],
     /// Goal state, `null` where the task has none.
@@ -194,6 +208,40 @@ impl SolutionFile {
         for (field, rows) in rows2 {
             if let Some(k) = rows.iter().position(|r| r.iter().any(|v| !v.is_finite())) {
                 return Err(bad(field, format!("row {k} has a non-finite value")));
+            }
+        }
+        let hs = self.params.scheme == Scheme::HermiteSimpson;
+        match (&self.x_mid, &self.nu) {
+            (Some(x_mid), Some(nu)) if hs => {
+                if x_mid.len() != n - 1 || nu.len() != n - 1 {
+                    return Err(bad(
+                        "x_mid",
+                        format!(
+                            "x_mid and nu need {} rows, found {} and {}",
+                            n - 1,
+                            x_mid.len(),
+                            nu.len()
+                        ),
+                    ));
+                }
+                let finite8 = x_mid.iter().all(|r| r.iter().all(|v| v.is_finite()));
+                let finite2 = nu.iter().all(|r| r.iter().all(|v| v.is_finite()));
+                if !finite8 || !finite2 {
+                    return Err(bad("x_mid", "x_mid or nu has a non-finite value".into()));
+                }
+            }
+            (None, None) if !hs => {}
+            _ if hs => {
+                return Err(bad(
+                    "x_mid",
+                    "a hermite-simpson file needs both x_mid and nu".into(),
+                ));
+            }
+            _ => {
+                return Err(bad(
+                    "x_mid",
+                    "x_mid and nu belong to hermite-simpson files only".into(),
+                ));
             }
         }
         if self.x_init.iter().any(|v| !v.is_finite()) {

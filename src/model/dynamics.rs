@@ -188,3 +188,83 @@ pub fn foot_velocity(params: &Params, x: &State) -> Vector2<f64> {
     let (q, v) = split_state(x);
     kinematics::foot_jacobian(params, &q) * v
 }
+
+/// The constrained dynamics of a leg whose foot is pinned (PROBLEM.md §9):
+///
+/// ```text
+///     [M  −J_fᵀ] [q̈  ]   [B u − C(q, q̇)          ]
+///     [J_f   0 ] [λ_c] = [−J̇_f q̇ − foot_accel     ]
+/// ```
+///
+/// `foot_accel` is a commanded foot acceleration (m/s²): zero for an ideal pin, the
+/// Baumgarte term `2ω J_f q̇ + ω² (p_f − p*)` for a stabilized one. Returns `(q̈, λ_c)` — the
+/// accelerations and the contact force (N) the pinned foot needs — or `None` if the system
+/// is singular (only non-physical parameters can cause it).
+pub fn pinned_dynamics(
+    params: &Params,
+    actuation: Actuation,
+    x: &State,
+    u: &Control,
+    foot_accel: &Vector2<f64>,
+) -> Option<(Vector4<f64>, Force)> {
+    let k = Coefficients::new(params);
+    let t = Trig::new(x[2], x[3]);
+    let m = mass_matrix(&k, &t);
+    let (q, v) = split_state(x);
+    let jf = kinematics::foot_jacobian(params, &q);
+    // J̇_f q̇ = [−a s1 θ̇1², a c1 θ̇1²]
+    let w = v[2] * v[2];
+    let jdot_v = Vector2::new(-k.a * t.s1 * w, k.a * t.c1 * w);
+    let mut kkt = nalgebra::Matrix6::<f64>::zeros();
+    kkt.fixed_view_mut::<4, 4>(0, 0).copy_from(&m);
+    kkt.fixed_view_mut::<4, 2>(0, 4)
+        .copy_from(&(-jf.transpose()));
+    kkt.fixed_view_mut::<2, 4>(4, 0).copy_from(&jf);
+    let rhs_q = actuation.input_matrix() * u - bias(&k, &t, v[2], v[3]);
+    let rhs_f = -jdot_v - foot_accel;
+    let rhs = nalgebra::Vector6::new(rhs_q[0], rhs_q[1], rhs_q[2], rhs_q[3], rhs_f[0], rhs_f[1]);
+    let sol = kkt.lu().solve(&rhs)?;
+    if sol.iter().any(|s| !s.is_finite()) {
+        return None;
+    }
+    Some((
+        Vector4::new(sol[0], sol[1], sol[2], sol[3]),
+        Force::new(sol[4], sol[5]),
+    ))
+}
+
+/// The velocity after a plastic impact of the foot (PROBLEM.md §9):
+/// `[M −J_fᵀ; J_f 0][q̇⁺; Λ] = [M q̇⁻; 0]`. Returns `(q̇⁺, Λ)`, Λ the impulse (N·s), or `None`
+/// if the system is singular.
+pub fn impact(params: &Params, x: &State) -> Option<(Vector4<f64>, Force)> {
+    let k = Coefficients::new(params);
+    let t = Trig::new(x[2], x[3]);
+    let m = mass_matrix(&k, &t);
+    let (q, v) = split_state(x);
+    let jf = kinematics::foot_jacobian(params, &q);
+    let mut kkt = nalgebra::Matrix6::<f64>::zeros();
+    kkt.fixed_view_mut::<4, 4>(0, 0).copy_from(&m);
+    kkt.fixed_view_mut::<4, 2>(0, 4)
+        .copy_from(&(-jf.transpose()));
+    kkt.fixed_view_mut::<2, 4>(4, 0).copy_from(&jf);
+    let mv = m * v;
+    let rhs = nalgebra::Vector6::new(mv[0], mv[1], mv[2], mv[3], 0.0, 0.0);
+    let sol = kkt.lu().solve(&rhs)?;
+    if sol.iter().any(|s| !s.is_finite()) {
+        return None;
+    }
+    Some((
+        Vector4::new(sol[0], sol[1], sol[2], sol[3]),
+        Force::new(sol[4], sol[5]),
+    ))
+}
+
+/// The Hermite–Simpson velocity correction's effect: `M(q)⁻¹ J_f(q)ᵀ μ` (m/s and rad/s per
+/// N·s of `μ`), the velocity change that an impulse `μ` on the foot causes; `None` if M is
+/// singular.
+pub fn impulse_response(params: &Params, x: &State, mu: &Force) -> Option<Vector4<f64>> {
+    let k = Coefficients::new(params);
+    let t = Trig::new(x[2], x[3]);
+    let rhs = contact_generalized_force(&k, &t, mu);
+    mass_matrix(&k, &t).cholesky().map(|c| c.solve(&rhs))
+}

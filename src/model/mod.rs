@@ -5,6 +5,7 @@
 pub mod actuation;
 pub mod contact;
 pub mod dynamics;
+pub mod inverse_dynamics;
 pub mod kinematics;
 pub mod params;
 pub mod quantities;

@@ -1,11 +1,15 @@
 //! Where each knot's and step's variables sit in the NLP's decision vector.
 //!
-//! Stage-interleaved: `[x_0, u_0, λ_0, x_1, u_1, λ_1, …, x_{N−1}]`, so that every step's
-//! variables are contiguous and the KKT matrix is banded in this order.
+//! Stage-interleaved: `[x_0, u_0, λ_0, e_0, x_1, u_1, λ_1, e_1, …, x_{N−1}]`, so that every
+//! step's variables are contiguous and the KKT matrix is banded in this order. `e_k` are a
+//! transcription's extra variables of step k (none for implicit Euler; the collocation
+//! state, accelerations and velocity correction of Hermite–Simpson, see
+//! [`crate::ocp::hermite_simpson`]).
 
 use crate::model::{Control, Force, State};
 
-/// Variables per step block: a state (8), controls (2), a contact force (2).
+/// Variables per step block before the extras: a state (8), controls (2), a contact force
+/// (2).
 pub const STAGE: usize = 12;
 
 /// Index arithmetic of the decision vector for N knots.
@@ -13,12 +17,27 @@ pub const STAGE: usize = 12;
 pub struct Layout {
     /// Number of knots N (≥ 2).
     pub knots: usize,
+    /// Variables per step: [`STAGE`] plus the transcription's extras.
+    pub stride: usize,
 }
 
 impl Layout {
-    /// The layout of an N-knot problem.
+    /// The layout of an N-knot problem without extra variables (implicit Euler).
     pub fn new(knots: usize) -> Self {
-        Self { knots }
+        Self::with_extras(knots, 0)
+    }
+
+    /// The layout of an N-knot problem with `extras` more variables per step.
+    pub fn with_extras(knots: usize, extras: usize) -> Self {
+        Self {
+            knots,
+            stride: STAGE + extras,
+        }
+    }
+
+    /// Index of the first extra variable of step k.
+    pub fn extra(&self, k: usize) -> usize {
+        self.stride * k + STAGE
     }
 
     /// Number of steps N − 1.
@@ -26,24 +45,24 @@ impl Layout {
         self.knots - 1
     }
 
-    /// Number of decision variables `12 (N − 1) + 8`.
+    /// Number of decision variables `stride (N − 1) + 8`.
     pub fn num_variables(&self) -> usize {
-        STAGE * self.steps() + 8
+        self.stride * self.steps() + 8
     }
 
     /// Index of the first component of the state of knot k.
     pub fn x(&self, k: usize) -> usize {
-        STAGE * k
+        self.stride * k
     }
 
     /// Index of the first control of step k.
     pub fn u(&self, k: usize) -> usize {
-        STAGE * k + 8
+        self.stride * k + 8
     }
 
     /// Index of λx of step k.
     pub fn lambda(&self, k: usize) -> usize {
-        STAGE * k + 10
+        self.stride * k + 10
     }
 
     /// Global index of step variable `z` (see [`crate::model::step::var`]) of step k.

@@ -8,12 +8,16 @@ pub mod diagnostics;
 pub mod layout;
 pub mod problem;
 pub mod residuals;
+pub mod scheme;
 pub mod task;
 pub mod tasks;
+pub mod trajectory;
 
 pub use diagnostics::Diagnostics;
 pub use problem::HopperNlp;
+pub use scheme::{Scheme, StepKind};
 pub use task::{Goal, Task, TaskOptions, Weights};
+pub use trajectory::Trajectory;
 
 use thiserror::Error;
 
@@ -29,8 +33,6 @@ pub enum OcpError {
         reason: String,
     },
     /// No built-in task has that name.
-    #[error(
-        "unknown task `{0}` (known: dynamics, vertical-hop, forward-hop, front-flip, back-flip)"
-    )]
+    #[error("unknown task `{0}` (`hopper tasks` lists the built-in ones)")]
     UnknownTask(String),
 }

@@ -9,14 +9,15 @@
 //! [`HopperNlp::new`]; evaluation allocates nothing proportional to N beyond what it fills.
 
 use crate::model::step::{ImplicitEuler, jacobian_pattern};
-use crate::model::{Control, Force, Mode, State};
+use crate::model::{Control, Force, State};
+use crate::ocp::constraints::hermite_simpson::{self, HermiteSimpson, var as hs_var};
 use crate::ocp::constraints::{
     ConstraintFamily, Contact, Dynamics, FootClearance, FrictionCone, GoalState, InitialState,
     KneeRange, ZeroControls,
 };
 use crate::ocp::cost::TrackingCost;
 use crate::ocp::layout::Layout;
-use crate::ocp::{OcpError, Task};
+use crate::ocp::{OcpError, Scheme, StepKind, Task, Trajectory};
 use crate::solver::{EvalError, Nlp, SparsityPattern};
 
 /// A family with its place in the constraint vector and in the value arrays.
@@ -40,6 +41,39 @@ pub struct HopperNlp {
     hessian: SparsityPattern,
     cost_hessian_len: usize,
     initial: Vec<f64>,
+    /// Whether the Hermite–Simpson pinned-foot forces λ_c are transcribed.
+    pinned_forces: bool,
+}
+
+/// Global indices of λx of every pinned-foot force λ_c (three per stance step).
+fn pinned_force_indices(task: &Task, layout: &Layout) -> Vec<usize> {
+    (0..layout.steps())
+        .filter(|&k| task.step_kind(k) == StepKind::Stance)
+        .flat_map(|k| {
+            (0..3).map(move |j| hermite_simpson::pinned_point(layout, k, j) + hs_var::PINNED_FORCE)
+        })
+        .collect()
+}
+
+/// The initial guess of the Hermite–Simpson extras from the states already in `w`: the
+/// collocation state halfway between the knots, ṽ_{k+1} = v_{k+1}, zero accelerations and
+/// corrections, and the weight (m1 + m2) g as the pinned foot's vertical force.
+fn initial_extras(task: &Task, layout: &Layout, pinned_forces: bool, w: &mut [f64]) {
+    let weight = task.params.total_mass() * task.params.g;
+    for k in 0..layout.steps() {
+        let (x0, x1, e) = (layout.x(k), layout.x(k + 1), layout.extra(k));
+        for i in 0..8 {
+            w[e + hs_var::Z + i] = 0.5 * (w[x0 + i] + w[x1 + i]);
+        }
+        for i in 0..4 {
+            w[e + hs_var::V_TILDE + i] = w[x1 + 4 + i];
+        }
+        if pinned_forces && task.step_kind(k) == StepKind::Stance {
+            for j in 0..3 {
+                w[hermite_simpson::pinned_point(layout, k, j) + hs_var::PINNED_FORCE + 1] = weight;
+            }
+        }
+    }
 }
 
 impl HopperNlp {
@@ -47,24 +81,48 @@ impl HopperNlp {
     /// states, zero controls and zero contact forces.
     pub fn new(task: Task) -> Result<Self, OcpError> {
         task.validate()?;
-        let layout = Layout::new(task.num_knots());
-        let scheme = ImplicitEuler::new(&task.params, task.actuation);
-        let mut families: Vec<Box<dyn ConstraintFamily>> = vec![
-            Box::new(InitialState {
-                layout,
-                x_init: task.x_init,
-            }),
-            Box::new(Dynamics {
-                layout,
-                scheme,
-                jacobian_pattern: jacobian_pattern(&scheme.input),
-            }),
-            Box::new(Contact {
-                layout,
-                params: task.params,
-                modes: task.modes.clone(),
-            }),
-        ];
+        let pinned_forces = task.scheme == Scheme::HermiteSimpson
+            && (task.options.unilateral || task.options.friction.is_some());
+        let layout = match task.scheme {
+            Scheme::ImplicitEuler => Layout::new(task.num_knots()),
+            Scheme::HermiteSimpson => {
+                Layout::with_extras(task.num_knots(), hermite_simpson::extras(pinned_forces))
+            }
+        };
+        let mut families: Vec<Box<dyn ConstraintFamily>> = vec![Box::new(InitialState {
+            layout,
+            x_init: task.x_init,
+        })];
+        match task.scheme {
+            Scheme::ImplicitEuler => {
+                let scheme = ImplicitEuler::new(&task.params, task.actuation);
+                families.push(Box::new(Dynamics {
+                    layout,
+                    scheme,
+                    jacobian_pattern: jacobian_pattern(&scheme.input),
+                }));
+            }
+            Scheme::HermiteSimpson => {
+                let hs = HermiteSimpson {
+                    layout,
+                    params: &task.params,
+                    actuation: task.actuation,
+                    modes: &task.modes,
+                };
+                families.push(hs.accelerations());
+                families.push(hs.collocation());
+                families.push(hs.end_velocity());
+                if pinned_forces {
+                    families.push(hs.pinned_force());
+                }
+            }
+        }
+        families.push(Box::new(Contact::new(
+            layout,
+            task.params,
+            &task.modes,
+            task.scheme == Scheme::HermiteSimpson,
+        )));
         if task.zero_controls {
             families.push(Box::new(ZeroControls { layout }));
         }
@@ -82,7 +140,12 @@ impl HopperNlp {
             )));
         }
         if let Some(mu) = task.options.friction {
-            families.push(Box::new(FrictionCone::new(layout, mu, &task.modes)));
+            let pinned = if pinned_forces {
+                pinned_force_indices(&task, &layout)
+            } else {
+                Vec::new()
+            };
+            families.push(Box::new(FrictionCone::new(layout, mu, &task.modes, pinned)));
         }
         if let Some(range) = task.options.knee_range {
             families.push(Box::new(KneeRange { layout, range }));
@@ -113,7 +176,11 @@ impl HopperNlp {
 
         let mut initial = vec![0.0; layout.num_variables()];
         layout.pack(&task.reference, &[], &[], &mut initial);
+        if task.scheme == Scheme::HermiteSimpson {
+            initial_extras(&task, &layout, pinned_forces, &mut initial);
+        }
         Ok(Self {
+            pinned_forces,
             task,
             layout,
             cost,
@@ -137,18 +204,36 @@ impl HopperNlp {
     }
 
     /// Replaces the initial point (for warm starts): states, controls and forces as rows.
+    /// Under Hermite–Simpson the extras are derived from the states as for the reference.
     pub fn set_initial_trajectory(&mut self, x: &[State], u: &[Control], lambda: &[Force]) {
         self.layout.pack(x, u, lambda, &mut self.initial);
+        if self.task.scheme == Scheme::HermiteSimpson {
+            initial_extras(
+                &self.task,
+                &self.layout,
+                self.pinned_forces,
+                &mut self.initial,
+            );
+        }
     }
 
-    /// Splits a decision vector into states (N), controls (N−1) and contact forces (N−1).
-    pub fn unpack(&self, w: &[f64]) -> (Vec<State>, Vec<Control>, Vec<Force>) {
+    /// Splits a decision vector into states (N), controls (N−1), contact forces (N−1) and,
+    /// under Hermite–Simpson, collocation states and velocity corrections (N−1 each).
+    pub fn unpack(&self, w: &[f64]) -> Trajectory {
         let l = &self.layout;
-        (
-            (0..l.knots).map(|k| l.state(w, k)).collect(),
-            (0..l.steps()).map(|k| l.control(w, k)).collect(),
-            (0..l.steps()).map(|k| l.force(w, k)).collect(),
-        )
+        let hs = self.task.scheme == Scheme::HermiteSimpson;
+        let extras = if hs { l.steps() } else { 0 };
+        Trajectory {
+            x: (0..l.knots).map(|k| l.state(w, k)).collect(),
+            u: (0..l.steps()).map(|k| l.control(w, k)).collect(),
+            lambda: (0..l.steps()).map(|k| l.force(w, k)).collect(),
+            x_mid: (0..extras)
+                .map(|k| State::from_column_slice(&w[l.extra(k) + hs_var::Z..][..8]))
+                .collect(),
+            nu: (0..extras)
+                .map(|k| Force::from_column_slice(&w[l.extra(k) + hs_var::NU..][..2]))
+                .collect(),
+        }
     }
 
     /// `(family name, first row, number of rows)` of every constraint family.
@@ -181,20 +266,40 @@ impl Nlp for HopperNlp {
         lower.fill(f64::NEG_INFINITY);
         upper.fill(f64::INFINITY);
         let (task, l) = (&self.task, &self.layout);
+        let fix = |lower: &mut [f64], upper: &mut [f64], j: usize| {
+            lower[j] = 0.0;
+            upper[j] = 0.0;
+        };
         for k in 0..l.steps() {
-            let arrival = task.modes[k + 1];
-            if task.options.unilateral && arrival == Mode::Stance {
-                lower[l.lambda(k) + 1] = 0.0;
-            }
+            let kind = task.step_kind(k);
             if let Some(limit) = task.options.torque_limit {
                 for (i, t) in limit.into_iter().enumerate() {
                     lower[l.u(k) + i] = -t;
                     upper[l.u(k) + i] = t;
                 }
             }
-            if let (Mode::Flight, Some(i)) = (arrival, task.actuation.ground_only_control()) {
-                lower[l.u(k) + i] = 0.0;
-                upper[l.u(k) + i] = 0.0;
+            if let (true, Some(i)) = (task.flown(k), task.actuation.ground_only_control()) {
+                fix(lower, upper, l.u(k) + i);
+            }
+            if task.scheme == Scheme::HermiteSimpson && kind != StepKind::Stance {
+                // No velocity correction, and no pinned foot, outside a stance step.
+                fix(lower, upper, l.extra(k) + hs_var::NU);
+                fix(lower, upper, l.extra(k) + hs_var::NU + 1);
+                if self.pinned_forces {
+                    let first = hermite_simpson::pinned_point(l, k, 0);
+                    for j in first..first + 3 * hs_var::PINNED_POINT {
+                        fix(lower, upper, j);
+                    }
+                }
+            }
+            if task.options.unilateral && kind.into_stance() {
+                lower[l.lambda(k) + 1] = 0.0;
+                if self.pinned_forces && kind == StepKind::Stance {
+                    for j in 0..3 {
+                        lower[hermite_simpson::pinned_point(l, k, j) + hs_var::PINNED_FORCE + 1] =
+                            0.0;
+                    }
+                }
             }
         }
     }

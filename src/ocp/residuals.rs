@@ -1,20 +1,26 @@
-//! The residuals of a trajectory against its task, in the form PROBLEM.md §2 and §4 write
-//! the conditions (the dynamics as `x_k + h f(x_{k+1}, u_k, λ_k) − x_{k+1}`, not the
-//! transcription's inverse-free form). This is how solution files are judged.
+//! The residuals of a trajectory against its task, in the form PROBLEM.md §2, §4 and §9
+//! write the conditions (implicit Euler as `x_k + h f(x_{k+1}, u_k, λ_k) − x_{k+1}`, not the
+//! transcription's inverse-free form; Hermite–Simpson with `f` through M⁻¹, not with the
+//! transcription's acceleration variables). This is how solution files are judged.
 
 use crate::model::contact::pin_residual;
+use crate::model::dynamics::{
+    continuous_dynamics, foot_velocity as foot_velocity_of, impulse_response, pinned_dynamics,
+};
 use crate::model::step::{StepPoint, explicit_residual};
-use crate::model::{Control, Force, Mode, State, kinematics};
-use crate::ocp::Task;
+use crate::model::{Force, Mode, State, kinematics};
+use crate::ocp::{Scheme, StepKind, Task, Trajectory};
 
 /// Largest absolute residual of each family of conditions (units of the condition: state
 /// units for dynamics, initial and goal; m for contact and clearance; N or N·m for forces
 /// and controls that must vanish or be non-negative).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Residuals {
-    /// Dynamics of every step, ∞-norm of the §2 residual.
+    /// Dynamics of every step, ∞-norm of the §2 residual (of the §9 collocation defects
+    /// under Hermite–Simpson).
     pub dynamics: f64,
-    /// Foot pin into stance (m) and λ = 0 into flight (N).
+    /// Foot pin into stance (m), λ = 0 into flight (N) and, under Hermite–Simpson, the
+    /// foot's velocity at stance knots (m/s).
     pub contact: f64,
     /// `x_0 − x_init`.
     pub initial: f64,
@@ -77,30 +83,55 @@ impl Residuals {
 }
 
 /// Evaluates every condition of `task` on the trajectory (N states, N−1 controls and
-/// forces; the caller checks the lengths). A singular mass matrix counts as an infinite
-/// dynamics residual.
-pub fn evaluate(task: &Task, x: &[State], u: &[Control], lambda: &[Force]) -> Residuals {
+/// forces, and under Hermite–Simpson N−1 collocation states and corrections; the caller
+/// checks the lengths). A singular mass matrix counts as an infinite dynamics residual.
+pub fn evaluate(task: &Task, traj: &Trajectory) -> Residuals {
     let p = &task.params;
+    let (x, u, lambda) = (&traj.x, &traj.u, &traj.lambda);
     let mut r = Residuals::default();
+    let o = &task.options;
     for k in 0..x.len().saturating_sub(1) {
-        let step = StepPoint {
-            x: &x[k],
-            x_next: &x[k + 1],
-            u: &u[k],
-            lambda: &lambda[k],
-        };
-        let d = explicit_residual(p, task.actuation, &step).map_or(f64::INFINITY, |v| v.amax());
-        r.dynamics = r.dynamics.max(d);
-        let c = match task.modes[k + 1] {
-            Mode::Stance => pin_residual(p, &x[k], &x[k + 1]).amax(),
-            Mode::Flight => lambda[k].amax(),
+        let kind = task.step_kind(k);
+        match task.scheme {
+            Scheme::ImplicitEuler => {
+                let step = StepPoint {
+                    x: &x[k],
+                    x_next: &x[k + 1],
+                    u: &u[k],
+                    lambda: &lambda[k],
+                };
+                let d =
+                    explicit_residual(p, task.actuation, &step).map_or(f64::INFINITY, |v| v.amax());
+                r.dynamics = r.dynamics.max(d);
+            }
+            Scheme::HermiteSimpson => {
+                let step = hermite_simpson_step(task, traj, k);
+                r.dynamics = r.dynamics.max(step.dynamics);
+                r.contact = r.contact.max(step.foot_velocity);
+                if o.unilateral {
+                    for l in &step.pinned_forces {
+                        r.unilateral = r.unilateral.max(-l[1]);
+                    }
+                }
+                if let Some(mu) = o.friction {
+                    for l in &step.pinned_forces {
+                        r.friction = r.friction.max(l[0].abs() - mu * l[1]);
+                    }
+                }
+            }
+        }
+        let c = match (kind, task.scheme) {
+            (StepKind::Flight, _) => lambda[k].amax(),
+            (StepKind::Landing, Scheme::HermiteSimpson) => {
+                pin_residual(p, &x[k], &x[k + 1])[1].abs()
+            }
+            _ => pin_residual(p, &x[k], &x[k + 1]).amax(),
         };
         r.contact = r.contact.max(c);
         if task.zero_controls {
             r.controls = r.controls.max(u[k].amax());
         }
-        let o = &task.options;
-        let into_stance = task.modes[k + 1] == Mode::Stance;
+        let into_stance = kind.into_stance();
         if o.unilateral && into_stance {
             r.unilateral = r.unilateral.max(-lambda[k][1]);
         }
@@ -113,7 +144,7 @@ pub fn evaluate(task: &Task, x: &[State], u: &[Control], lambda: &[Force]) -> Re
                 r.torque_limit = r.torque_limit.max(u[k][i].abs() - limit[i]);
             }
         }
-        if let (Some(i), false) = (task.actuation.ground_only_control(), into_stance) {
+        if let (Some(i), true) = (task.actuation.ground_only_control(), task.flown(k)) {
             r.ankle_in_flight = r.ankle_in_flight.max(u[k][i].abs());
         }
     }
@@ -142,4 +173,79 @@ pub fn evaluate(task: &Task, x: &[State], u: &[Control], lambda: &[Force]) -> Re
         }
     }
     r
+}
+
+/// The conditions of one Hermite–Simpson step (PROBLEM.md §9) in their §9 form.
+struct HermiteSimpsonStep {
+    /// Largest |z defect|, |Simpson defect| (state units) and, on a step without a
+    /// correction, |ν| (N·s).
+    dynamics: f64,
+    /// |J_f(q_{k+1}) v_{k+1}| on a step into stance, m/s.
+    foot_velocity: f64,
+    /// The pinned-foot contact force λ_c at x_k, z_k and x_{k+1} of a stance step (not a
+    /// landing), N.
+    pinned_forces: Vec<Force>,
+}
+
+/// Evaluates step k of a Hermite–Simpson trajectory: ṽ_{k+1} is recovered from v_{k+1} and
+/// the step's correction (ν_k in stance, the impulse h λ_k at a landing).
+fn hermite_simpson_step(task: &Task, traj: &Trajectory, k: usize) -> HermiteSimpsonStep {
+    let p = &task.params;
+    let h = p.h;
+    let kind = task.step_kind(k);
+    let bad = HermiteSimpsonStep {
+        dynamics: f64::INFINITY,
+        foot_velocity: f64::INFINITY,
+        pinned_forces: Vec::new(),
+    };
+    let (Some(z), Some(nu)) = (traj.x_mid.get(k), traj.nu.get(k)) else {
+        return bad;
+    };
+    let (xk, x1, uk) = (&traj.x[k], &traj.x[k + 1], &traj.u[k]);
+    let inner = if kind == StepKind::Stance {
+        traj.lambda[k]
+    } else {
+        Force::zeros()
+    };
+    let impulse = match kind {
+        StepKind::Flight => Force::zeros(),
+        StepKind::Stance => *nu,
+        StepKind::Landing => h * traj.lambda[k],
+    };
+    let Some(jump) = impulse_response(p, x1, &impulse) else {
+        return bad;
+    };
+    let mut x_tilde = *x1;
+    for i in 0..4 {
+        x_tilde[4 + i] -= jump[i];
+    }
+    let f = |x: &State| continuous_dynamics(p, task.actuation, x, uk, &inner);
+    let (Some(f0), Some(fm), Some(f1)) = (f(xk), f(z), f(&x_tilde)) else {
+        return bad;
+    };
+    let z_defect = z - 0.5 * (xk + x_tilde) - (h / 8.0) * (f0 - f1);
+    let simpson = xk + (h / 6.0) * (f0 + 4.0 * fm + f1) - x_tilde;
+    let mut dynamics = z_defect.amax().max(simpson.amax());
+    let foot_velocity = if kind.into_stance() {
+        foot_velocity_of(p, x1).amax()
+    } else {
+        0.0
+    };
+    if kind != StepKind::Stance {
+        dynamics = dynamics.max(nu.amax());
+    }
+    let mut pinned_forces = Vec::new();
+    if kind == StepKind::Stance {
+        for point in [xk, z, x1] {
+            match pinned_dynamics(p, task.actuation, point, uk, &nalgebra::Vector2::zeros()) {
+                Some((_, l)) => pinned_forces.push(l),
+                None => return bad,
+            }
+        }
+    }
+    HermiteSimpsonStep {
+        dynamics,
+        foot_velocity,
+        pinned_forces,
+    }
 }

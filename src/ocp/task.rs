@@ -4,7 +4,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::model::{Actuation, Mode, Params, State};
-use crate::ocp::OcpError;
+use crate::ocp::{OcpError, Scheme, StepKind};
 
 /// State component indices, in the order `[x, y, θ1, θ2, ẋ, ẏ, θ̇1, θ̇2]`.
 pub mod component {
@@ -164,6 +164,8 @@ pub struct Task {
     pub params: Params,
     /// Actuation model.
     pub actuation: Actuation,
+    /// Transcription of the dynamics.
+    pub scheme: Scheme,
     /// Mode of every knot (N).
     pub modes: Vec<Mode>,
     /// Initial state x_init, imposed as x_0 = x_init.
@@ -189,6 +191,16 @@ impl Task {
     /// Number of steps N − 1.
     pub fn num_steps(&self) -> usize {
         self.modes.len().saturating_sub(1)
+    }
+
+    /// The kind of step k (from knot k to knot k + 1).
+    pub fn step_kind(&self, k: usize) -> StepKind {
+        StepKind::of(&self.modes, k)
+    }
+
+    /// Whether step k is flown under the task's scheme ([`Scheme::flown`]).
+    pub fn flown(&self, k: usize) -> bool {
+        self.scheme.flown(self.step_kind(k))
     }
 
     /// Time of knot k, s.

@@ -3,9 +3,10 @@
 use std::f64::consts::{FRAC_PI_2, FRAC_PI_4, PI, TAU};
 
 use crate::model::{Actuation, Mode, Params, State};
+use crate::ocp::Scheme;
 use crate::ocp::task::{Goal, Task, TaskOptions, Weights, component};
 
-/// Names of the built-in tasks, in the paper's order.
+/// Names of the paper's built-in tasks (PROBLEM.md §5), in the paper's order.
 pub const BUILTIN_TASKS: [&str; 5] = [
     "dynamics",
     "vertical-hop",
@@ -13,6 +14,30 @@ pub const BUILTIN_TASKS: [&str; 5] = [
     "front-flip",
     "back-flip",
 ];
+
+/// Names of the physical built-in tasks (PROBLEM.md §6): knee actuation, unilateral
+/// contact, μ = 0.8, foot clearance, |τ| ≤ 50 N·m, Hermite–Simpson.
+pub const PHYSICAL_TASKS: [&str; 4] = [
+    "vertical-hop-physical",
+    "forward-hop-physical",
+    "back-flip-physical",
+    "front-flip-physical",
+];
+
+/// The physical task of the same motion as a paper task: `(name, paper task, knots of the
+/// stance, flight and stance phases)` (PROBLEM.md §6).
+const PHYSICAL: [(&str, &str, [usize; 3]); 4] = [
+    ("vertical-hop-physical", "vertical-hop", [40, 25, 25]),
+    ("forward-hop-physical", "forward-hop", [30, 25, 25]),
+    ("back-flip-physical", "back-flip", [30, 50, 20]),
+    ("front-flip-physical", "front-flip", [60, 50, 20]),
+];
+
+/// The paper task whose motion a physical task makes (`back-flip` for
+/// `back-flip-physical`), or `None` if `name` is not a physical task.
+pub fn paper_counterpart(name: &str) -> Option<&'static str> {
+    PHYSICAL.iter().find(|p| p.0 == name).map(|p| p.1)
+}
 
 /// The initial state of the hops and flips: foot at the origin, knee bent towards −x,
 /// `[−½ sin(π/4), ½ cos(π/4), π/4, −π/4, 0, 0, 0, 0]`.
@@ -132,6 +157,7 @@ impl Maneuver {
             description: description.to_string(),
             params,
             actuation: Actuation::Seed,
+            scheme: Scheme::ImplicitEuler,
             reference: self.reference(&x_init, params.h),
             modes,
             x_init,
@@ -188,6 +214,18 @@ pub fn describe(name: &str) -> Option<&'static str> {
         "back-flip" => {
             "100 knots (stance 0-29, flight 30-79, stance 80-99), apex 0.375 m, rotation +2π"
         }
+        "vertical-hop-physical" => {
+            "physical leg, 90 knots (stance 0-39, flight 40-64, stance 65-89), apex 0.2 m"
+        }
+        "forward-hop-physical" => {
+            "physical leg, 80 knots (stance 0-29, flight 30-54, stance 55-79), apex 0.1 m, 0.15 m ahead"
+        }
+        "back-flip-physical" => {
+            "physical leg, 100 knots (stance 0-29, flight 30-79, stance 80-99), apex 0.375 m, rotation +2π"
+        }
+        "front-flip-physical" => {
+            "physical leg, 130 knots (stance 0-59, flight 60-109, stance 110-129), apex 0.375 m, rotation -2π"
+        }
         _ => return None,
     })
 }
@@ -201,6 +239,7 @@ pub fn dynamics_task(params: Params) -> Task {
         description: describe("dynamics").unwrap_or_default().into(),
         params,
         actuation: Actuation::Seed,
+        scheme: Scheme::ImplicitEuler,
         modes: vec![Mode::Stance; n],
         x_init,
         goal: None,
@@ -211,11 +250,25 @@ pub fn dynamics_task(params: Params) -> Task {
     }
 }
 
-/// A built-in task by name with default parameters, or `None` for an unknown name.
+/// A built-in task by name (a paper task or a physical one) with default parameters, or
+/// `None` for an unknown name.
 pub fn builtin(name: &str) -> Option<Task> {
     let params = Params::default();
     if name == "dynamics" {
         return Some(dynamics_task(params));
+    }
+    if let Some(&(_, paper, [before, flight, after])) = PHYSICAL.iter().find(|p| p.0 == name) {
+        let m = Maneuver {
+            stance_before: before,
+            flight,
+            stance_after: after,
+            ..maneuver(paper)?
+        };
+        let mut task = m.task(name, describe(name).unwrap_or_default(), params);
+        task.actuation = Actuation::Knee;
+        task.scheme = Scheme::HermiteSimpson;
+        task.options = TaskOptions::physical();
+        return Some(task);
     }
     let m = maneuver(name)?;
     Some(m.task(name, describe(name).unwrap_or_default(), params))

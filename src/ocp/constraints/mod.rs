@@ -8,8 +8,10 @@ mod controls;
 mod dynamics;
 mod friction;
 mod goal;
+pub(crate) mod hermite_simpson;
 mod initial;
 mod knee_range;
+mod points;
 
 pub(crate) use clearance::FootClearance;
 pub(crate) use contact::Contact;
