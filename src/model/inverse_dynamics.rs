@@ -443,3 +443,191 @@ impl FootRate {
         }
     }
 }
+
+/// Number of variables of a pinned-foot point `[q (4), v (4), α (2), u (2), λ_c (2)]`.
+pub const PINNED_VARS: usize = 14;
+
+/// Column offsets of the pinned-foot point variables.
+pub mod pinned_col {
+    /// q.
+    pub const Q: usize = 0;
+    /// v.
+    pub const V: usize = 4;
+    /// α = [θ̈1, θ̈2], the angular accelerations.
+    pub const ALPHA: usize = 8;
+    /// u.
+    pub const U: usize = 10;
+    /// λ_c, the contact force of the pinned foot.
+    pub const LAMBDA: usize = 12;
+}
+
+/// Jacobian of a pinned-foot residual (4 × 14).
+pub type PinnedJacobian = SMatrix<f64, 4, PINNED_VARS>;
+/// Hessian of `yᵀ r` of a pinned-foot residual (14 × 14).
+pub type PinnedHessian = SMatrix<f64, PINNED_VARS, PINNED_VARS>;
+
+/// The dynamics of a leg whose foot is pinned (PROBLEM.md §9), in residual form over the
+/// angular accelerations α and the contact force λ_c:
+///
+/// ```text
+///     r = M(q) a(q, q̇, α) + C(q, q̇) − B u − J_f(q)ᵀ λ_c,
+///     a = [−½l1 (c1 α1 − s1 θ̇1²), −½l1 (s1 α1 + c1 θ̇1²), α1, α2]
+/// ```
+///
+/// where `a` is the acceleration whose foot acceleration `J_f a + J̇_f q̇` is zero. Zero
+/// exactly when `(a, λ_c)` solve `[M −J_fᵀ; J_f 0][q̈; λ_c] = [B u − C; −J̇_f q̇]`. Writing the
+/// foot's acceleration into `a` (rather than as rows of its own) keeps the KKT block of
+/// every point a small saddle of four unknowns and four rows.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PinnedInverseDynamics {
+    /// The inverse dynamics in [`Form::Dynamics`].
+    pub dynamics: InverseDynamics,
+}
+
+impl PinnedInverseDynamics {
+    fn split(&self, z: &[f64; PINNED_VARS]) -> (Point, [f64; 3]) {
+        use pinned_col::*;
+        let half = self.dynamics.coefficients.a;
+        let (s1, c1) = z[Q + 2].sin_cos();
+        let w = z[V + 2];
+        let alpha1 = z[ALPHA];
+        let a = Vector4::new(
+            -half * (c1 * alpha1 - s1 * w * w),
+            -half * (s1 * alpha1 + c1 * w * w),
+            alpha1,
+            z[ALPHA + 1],
+        );
+        (
+            Point {
+                q: Vector4::new(z[Q], z[Q + 1], z[Q + 2], z[Q + 3]),
+                v: Vector4::new(z[V], z[V + 1], z[V + 2], z[V + 3]),
+                a,
+                u: Control::new(z[U], z[U + 1]),
+                lambda: Force::new(z[LAMBDA], z[LAMBDA + 1]),
+            },
+            [s1, c1, w],
+        )
+    }
+
+    /// `P = ∂(q, v, a, u, λ)/∂z` (16 × 14) at `z`.
+    fn chain(&self, z: &[f64; PINNED_VARS], [s1, c1, w]: [f64; 3]) -> SMatrix<f64, 16, 14> {
+        let half = self.dynamics.coefficients.a;
+        let alpha1 = z[pinned_col::ALPHA];
+        let mut p = SMatrix::<f64, 16, 14>::zeros();
+        for i in 0..8 {
+            p[(i, i)] = 1.0;
+        }
+        // a_x, a_y through θ1, θ̇1, α1
+        p[(col::A, col::THETA1)] = half * (s1 * alpha1 + c1 * w * w);
+        p[(col::A, col::OMEGA1)] = 2.0 * half * s1 * w;
+        p[(col::A, pinned_col::ALPHA)] = -half * c1;
+        p[(col::A + 1, col::THETA1)] = -half * (c1 * alpha1 - s1 * w * w);
+        p[(col::A + 1, col::OMEGA1)] = -2.0 * half * c1 * w;
+        p[(col::A + 1, pinned_col::ALPHA)] = -half * s1;
+        p[(col::A + 2, pinned_col::ALPHA)] = 1.0;
+        p[(col::A + 3, pinned_col::ALPHA + 1)] = 1.0;
+        for i in 0..4 {
+            p[(col::U + i, pinned_col::U + i)] = 1.0;
+        }
+        p
+    }
+
+    /// The residual (4).
+    pub fn residual(&self, z: &[f64; PINNED_VARS]) -> Vector4<f64> {
+        self.dynamics.residual(&self.split(z).0)
+    }
+
+    /// The Jacobian (4 × 14).
+    pub fn jacobian(&self, z: &[f64; PINNED_VARS]) -> PinnedJacobian {
+        let (point, trig) = self.split(z);
+        self.dynamics.jacobian(&point) * self.chain(z, trig)
+    }
+
+    /// The Hessian of `yᵀ r` (14 × 14, symmetric): `Pᵀ H P + Σ_i (yᵀ ∂r/∂a_i) ∇²a_i`.
+    pub fn weighted_hessian(&self, z: &[f64; PINNED_VARS], y: &Vector4<f64>) -> PinnedHessian {
+        use pinned_col::ALPHA;
+        let (point, trig @ [s1, c1, w]) = self.split(z);
+        let p = self.chain(z, trig);
+        let mut h = p.transpose() * self.dynamics.weighted_hessian(&point, y) * p;
+        let g = self.dynamics.jacobian(&point).transpose() * y;
+        let (gx, gy) = (g[col::A], g[col::A + 1]);
+        let half = self.dynamics.coefficients.a;
+        let alpha1 = z[ALPHA];
+        let (t, o) = (col::THETA1, col::OMEGA1);
+        // ∇²a_x and ∇²a_y over (θ1, θ̇1, α1)
+        let tt = gx * half * (c1 * alpha1 - s1 * w * w) + gy * half * (s1 * alpha1 + c1 * w * w);
+        let to = gx * 2.0 * half * c1 * w + gy * 2.0 * half * s1 * w;
+        let ta = gx * half * s1 - gy * half * c1;
+        let oo = gx * 2.0 * half * s1 - gy * 2.0 * half * c1;
+        h[(t, t)] += tt;
+        h[(t, o)] += to;
+        h[(o, t)] += to;
+        h[(t, ALPHA)] += ta;
+        h[(ALPHA, t)] += ta;
+        h[(o, o)] += oo;
+        h
+    }
+
+    /// Positions `(row, col)` that [`jacobian`](Self::jacobian) may fill.
+    pub fn jacobian_pattern(&self) -> Vec<(usize, usize)> {
+        let structure = self.structural_chain();
+        let mut out = Vec::new();
+        let id = self.dynamics.jacobian_pattern();
+        for r in 0..4 {
+            for c in 0..PINNED_VARS {
+                if id.iter().any(|&(i, j)| i == r && structure[(j, c)]) {
+                    out.push((r, c));
+                }
+            }
+        }
+        out
+    }
+
+    /// Lower-triangle positions that [`weighted_hessian`](Self::weighted_hessian) may fill.
+    pub fn hessian_pattern(&self) -> Vec<(usize, usize)> {
+        let structure = self.structural_chain();
+        let mut full = [[false; 16]; 16];
+        for &(i, j) in self.dynamics.hessian_pattern() {
+            full[i][j] = true;
+            full[j][i] = true;
+        }
+        let mut out = Vec::new();
+        for a in 0..PINNED_VARS {
+            for b in 0..=a {
+                let chained = (0..16)
+                    .any(|i| structure[(i, a)] && (0..16).any(|j| full[i][j] && structure[(j, b)]));
+                let curvature = {
+                    let in_a =
+                        |c: usize| c == col::THETA1 || c == col::OMEGA1 || c == pinned_col::ALPHA;
+                    in_a(a)
+                        && in_a(b)
+                        && !(a == pinned_col::ALPHA && b == pinned_col::ALPHA)
+                        && !(a == pinned_col::ALPHA && b == col::OMEGA1)
+                };
+                if chained || curvature {
+                    out.push((a, b));
+                }
+            }
+        }
+        out
+    }
+
+    /// Which entries of the chain matrix P can be nonzero.
+    fn structural_chain(&self) -> SMatrix<bool, 16, 14> {
+        let mut s = SMatrix::<bool, 16, 14>::from_element(false);
+        for i in 0..8 {
+            s[(i, i)] = true;
+        }
+        for r in [col::A, col::A + 1] {
+            s[(r, col::THETA1)] = true;
+            s[(r, col::OMEGA1)] = true;
+            s[(r, pinned_col::ALPHA)] = true;
+        }
+        s[(col::A + 2, pinned_col::ALPHA)] = true;
+        s[(col::A + 3, pinned_col::ALPHA + 1)] = true;
+        for i in 0..4 {
+            s[(col::U + i, pinned_col::U + i)] = true;
+        }
+        s
+    }
+}

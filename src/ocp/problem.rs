@@ -292,7 +292,12 @@ impl Nlp for HopperNlp {
                     }
                 }
             }
-            if task.options.unilateral && kind.into_stance() {
+            // With a friction cone, λy ≥ 0 is implied by its two rows (their sum is
+            // 2μ λy ≥ 0); bounding λy as well would make three constraints active on two
+            // variables wherever the force vanishes (at take-off), and the multipliers
+            // non-unique.
+            let unilateral = task.options.unilateral && task.options.friction.is_none();
+            if unilateral && kind.into_stance() {
                 lower[l.lambda(k) + 1] = 0.0;
                 if self.pinned_forces && kind == StepKind::Stance {
                     for j in 0..3 {

@@ -8,8 +8,9 @@
 //!     end_velocity   into flight:  v_{k+1} − ṽ_{k+1}                          = 0
 //!                    stance step:  M(q_{k+1})(v_{k+1} − ṽ_{k+1}) − J_fᵀ ν_k    = 0,  J_f v_{k+1} = 0
 //!                    landing:      M(q_{k+1})(v_{k+1} − ṽ_{k+1}) − h J_fᵀ λ_k  = 0,  J_f v_{k+1} = 0
-//!     pinned_force   M a_c + C − B u_k − J_fᵀ λ_c = 0,  J_f a_c + J̇_f q̇ = 0   at x_k, z_k, x_{k+1}
-//!                    of every stance step (when unilateral contact or friction bind λ_c)
+//!     pinned_force   M a(α) + C − B u_k − J_fᵀ λ_c = 0   at x_k, z_k, x_{k+1} of every stance
+//!                    step (when unilateral contact or friction bind λ_c), a(α) the
+//!                    acceleration with angular part α and zero foot acceleration
 //! ```
 //!
 //! with `x̃_{k+1} = (q_{k+1}, ṽ_{k+1})`, `f = [v; a]` (the acceleration variables stand for
@@ -17,7 +18,9 @@
 //! step and 0 on a flown one (into flight, or the landing). The collocation rows are linear.
 
 use crate::model::Params;
-use crate::model::inverse_dynamics::{FootRate, Form, InverseDynamics};
+use crate::model::inverse_dynamics::{
+    FootRate, Form, InverseDynamics, PINNED_VARS, PinnedInverseDynamics, pinned_col,
+};
 use crate::model::{Actuation, Mode};
 use crate::ocp::StepKind;
 use crate::ocp::constraints::ConstraintFamily;
@@ -40,14 +43,15 @@ pub mod var {
     pub const A_END: usize = 22;
     /// Extras without the pinned-foot contact forces.
     pub const BASE: usize = 26;
-    /// First of three pinned-foot points `[a_c (4), λ_c (2)]` (at x_k, z_k, x_{k+1}).
+    /// First of three pinned-foot points `[α (2), λ_c (2)]` (at x_k, z_k, x_{k+1}): the
+    /// angular accelerations and the contact force of the pinned foot.
     pub const PINNED: usize = 26;
     /// Variables per pinned-foot point.
-    pub const PINNED_POINT: usize = 6;
+    pub const PINNED_POINT: usize = 4;
     /// λ_c within a pinned-foot point.
-    pub const PINNED_FORCE: usize = 4;
+    pub const PINNED_FORCE: usize = 2;
     /// Extras with the pinned-foot contact forces.
-    pub const WITH_PINNED: usize = 44;
+    pub const WITH_PINNED: usize = 38;
 }
 
 /// Number of extra variables per step: with or without the pinned-foot forces.
@@ -236,13 +240,12 @@ impl HermiteSimpson<'_> {
     }
 
     /// `pinned_force`: the contact force λ_c that the pinned foot needs at x_k, z_k and
-    /// x_{k+1} of every stance step (in a layout with [`extras`]`(true)`).
+    /// x_{k+1} of every stance step (in a layout with [`extras`]`(true)`), from the
+    /// pinned-foot dynamics over the angular accelerations α and λ_c.
     pub(crate) fn pinned_force(&self) -> Box<dyn ConstraintFamily> {
         let l = &self.layout;
-        let model = self.dynamics_model(Form::Dynamics);
-        let foot = FootRate {
-            half_l1: 0.5 * self.params.l1,
-            acceleration: true,
+        let model = PinnedInverseDynamics {
+            dynamics: self.dynamics_model(Form::Dynamics),
         };
         let mut blocks = Vec::new();
         for k in (0..l.steps()).filter(|&k| self.kind(k) == StepKind::Stance) {
@@ -250,26 +253,17 @@ impl HermiteSimpson<'_> {
             let end = StatePoint::at(l.x(k + 1));
             for (j, point) in [start, mid, end].into_iter().enumerate() {
                 let base = pinned_point(l, k, j);
-                blocks.push(Block::inverse_dynamics(
-                    model,
-                    IdImages {
-                        q: point.q,
-                        v: images(point.v),
-                        a: plain::<4>(base),
-                        u: Some([l.u(k), l.u(k) + 1]),
-                        lambda: plain::<2>(base + var::PINNED_FORCE),
-                    },
-                ));
-                blocks.push(Block::Foot {
-                    model: foot,
-                    images: [
-                        vec![(point.q[2], 1.0)],
-                        vec![(point.v[2], 1.0)],
-                        vec![(base, 1.0)],
-                        vec![(base + 1, 1.0)],
-                        vec![(base + 2, 1.0)],
-                    ],
-                });
+                let mut images: [Image; PINNED_VARS] = std::array::from_fn(|_| Vec::new());
+                for i in 0..4 {
+                    images[pinned_col::Q + i] = vec![(point.q[i], 1.0)];
+                    images[pinned_col::V + i] = vec![(point.v[i], 1.0)];
+                }
+                for i in 0..2 {
+                    images[pinned_col::ALPHA + i] = vec![(base + i, 1.0)];
+                    images[pinned_col::U + i] = vec![(l.u(k) + i, 1.0)];
+                    images[pinned_col::LAMBDA + i] = vec![(base + var::PINNED_FORCE + i, 1.0)];
+                }
+                blocks.push(Block::pinned(model, images));
             }
         }
         Box::new(PointFamily {

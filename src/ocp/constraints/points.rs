@@ -9,7 +9,9 @@
 use nalgebra::{SMatrix, Vector2, Vector4};
 
 use crate::model::Control;
-use crate::model::inverse_dynamics::{FootRate, InverseDynamics, POINT_VARS, Point, col, foot_col};
+use crate::model::inverse_dynamics::{
+    FootRate, InverseDynamics, PINNED_VARS, POINT_VARS, PinnedInverseDynamics, Point, col, foot_col,
+};
 use crate::ocp::constraints::ConstraintFamily;
 use crate::ocp::layout::lower;
 use crate::solver::SparsityPattern;
@@ -26,6 +28,15 @@ pub(crate) enum Block {
         images: Box<[Image; POINT_VARS]>,
         /// The model's Jacobian pattern, computed once.
         pattern: Vec<(usize, usize)>,
+    },
+    /// The pinned-foot dynamics (4 rows) over the 14 local variables of
+    /// [`pinned_col`](crate::model::inverse_dynamics::pinned_col).
+    Pinned {
+        model: PinnedInverseDynamics,
+        images: Box<[Image; PINNED_VARS]>,
+        /// The model's Jacobian and Hessian patterns, computed once.
+        pattern: Vec<(usize, usize)>,
+        hessian_pattern: Vec<(usize, usize)>,
     },
     /// `J_f s (+ J̇_f q̇)` (2 rows) over the 5 local variables of [`foot_col`].
     Foot { model: FootRate, images: [Image; 5] },
@@ -68,9 +79,19 @@ impl Block {
         }
     }
 
+    /// A pinned-foot block of `model` over the local-variable images `images`.
+    pub(crate) fn pinned(model: PinnedInverseDynamics, images: [Image; PINNED_VARS]) -> Self {
+        Block::Pinned {
+            pattern: model.jacobian_pattern(),
+            hessian_pattern: model.hessian_pattern(),
+            images: Box::new(images),
+            model,
+        }
+    }
+
     fn rows(&self) -> usize {
         match self {
-            Block::InverseDynamics { .. } => 4,
+            Block::InverseDynamics { .. } | Block::Pinned { .. } => 4,
             Block::Foot { .. } => 2,
             Block::Linear { rows, .. } => *rows,
         }
@@ -80,6 +101,10 @@ impl Block {
         match self {
             Block::InverseDynamics { model, images, .. } => {
                 let r = model.residual(&id_point(&gather(images, w)));
+                out.copy_from_slice(r.as_slice());
+            }
+            Block::Pinned { model, images, .. } => {
+                let r = model.residual(&gather(images, w));
                 out.copy_from_slice(r.as_slice());
             }
             Block::Foot { model, images } => {
@@ -99,6 +124,13 @@ impl Block {
     fn for_jacobian_pattern(&self, mut visit: impl FnMut(usize, &Image)) {
         match self {
             Block::InverseDynamics {
+                images, pattern, ..
+            } => {
+                for &(r, c) in pattern {
+                    visit(r, &images[c]);
+                }
+            }
+            Block::Pinned {
                 images, pattern, ..
             } => {
                 for &(r, c) in pattern {
@@ -156,6 +188,19 @@ impl Block {
                     }
                 }
             }
+            Block::Pinned {
+                model,
+                images,
+                pattern,
+                ..
+            } => {
+                let jac = model.jacobian(&gather(images, w));
+                for &(r, c) in pattern {
+                    for &(_, coef) in &images[c] {
+                        write(coef * jac[(r, c)]);
+                    }
+                }
+            }
             Block::Foot { model, images } => {
                 let (t, o, s) = foot_args(&gather(images, w));
                 let jac = model.jacobian(t, o, s);
@@ -181,9 +226,12 @@ impl Block {
         e
     }
 
-    fn hessian_local_pattern(&self) -> &'static [(usize, usize)] {
+    fn hessian_local_pattern(&self) -> &[(usize, usize)] {
         match self {
             Block::InverseDynamics { model, .. } => model.hessian_pattern(),
+            Block::Pinned {
+                hessian_pattern, ..
+            } => hessian_pattern,
             Block::Foot { model, .. } => model.hessian_pattern(),
             Block::Linear { .. } => &[],
         }
@@ -192,6 +240,7 @@ impl Block {
     fn images(&self) -> &[Image] {
         match self {
             Block::InverseDynamics { images, .. } => &images[..],
+            Block::Pinned { images, .. } => &images[..],
             Block::Foot { images, .. } => &images[..],
             Block::Linear { .. } => &[],
         }
@@ -231,6 +280,11 @@ impl Block {
             Block::InverseDynamics { model, images, .. } => {
                 let yv = Vector4::new(y[0], y[1], y[2], y[3]);
                 let hess = model.weighted_hessian(&id_point(&gather(images, w)), &yv);
+                emit(&images[..], &|a, b| hess[(a, b)]);
+            }
+            Block::Pinned { model, images, .. } => {
+                let yv = Vector4::new(y[0], y[1], y[2], y[3]);
+                let hess = model.weighted_hessian(&gather(images, w), &yv);
                 emit(&images[..], &|a, b| hess[(a, b)]);
             }
             Block::Foot { model, images } => {
