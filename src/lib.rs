@@ -6,7 +6,7 @@
 //!
 //! ```text
 //! model  (parameters, kinematics, M, C, f and their exact derivatives)
-//!   -> sim    (implicit-Euler hybrid simulator)
+//!   -> sim    (implicit-Euler hybrid simulator; continuous RK4 replay)
 //!   -> ocp    (a task: knots, modes, reference, weights -> a sparse NLP)
 //!   -> solver (interior point behind the `Nlp` trait; IPOPT as a second backend)
 //!   -> io     (solution JSON / CSV)
@@ -25,6 +25,7 @@ pub mod model;
 pub mod ocp;
 pub mod pipeline;
 pub mod plot;
+pub mod replay;
 pub mod report;
 pub mod sim;
 pub mod solver;

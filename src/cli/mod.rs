@@ -4,6 +4,7 @@ mod animate;
 mod bench;
 mod physics;
 mod plot;
+mod replay;
 mod report;
 mod simulate;
 mod solve;
@@ -39,6 +40,19 @@ pub enum Command {
     Simulate(simulate::SimulateArgs),
     /// Re-check a solution file: residuals, cost and the simulator replay of its controls.
     Verify(verify::VerifyArgs),
+    /// Replay a plan's controls through the continuous hybrid leg and say whether it holds.
+    ///
+    /// From the plan's x_init, each control held over its step: the foot pinned in stance
+    /// (Baumgarte-stabilized), free in flight, a plastic impact at each landing knot,
+    /// integrated by RK4 (PROBLEM.md §9). Prints the largest deviations of the link angles
+    /// and of link 1's centre from the plan (over all knots and at each landing), the foot's
+    /// height at each touch-down, the smallest λy and the friction-cone margin of the
+    /// replay's stance, and the spread of angular momentum over each flight; then
+    /// `confirmed` (angles within 0.05 rad, centre within 1 cm at every knot and, with
+    /// unilateral or friction, the contact force within 1 N of what they allow) or
+    /// `not confirmed`. Writes replay.json and replay.svg/.png next to the file (or into
+    /// --out DIR). Exit status 0 if confirmed, 1 if not, 2 on an error.
+    Replay(replay::ReplayArgs),
     /// Measure the solvers: solve times on the tasks, and scaling with the number of knots.
     Bench(bench::BenchArgs),
     /// Draw the figures of a solution file (time series; solver vs simulator replay).
@@ -74,6 +88,7 @@ pub fn main() -> ExitCode {
         Command::Solve(args) => solve::run(&args),
         Command::Simulate(args) => simulate::run(&args),
         Command::Verify(args) => verify::run(&args),
+        Command::Replay(args) => replay::run(&args),
         Command::Bench(args) => bench::run(&args),
         Command::Plot(args) => plot::run(&args),
         Command::Animate(args) => animate::run(&args),

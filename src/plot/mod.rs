@@ -7,7 +7,7 @@
 //!
 //! - [`figures`]: the time-series figure of one solution (`trajectory.svg` / `.png`).
 //! - [`compare`]: solver vs simulator replay, the paper's Fig. 3
-//!   (`solver_vs_simulator.svg` / `.png`).
+//!   (`solver_vs_simulator.svg` / `.png`); plan vs continuous replay (`replay.svg` / `.png`).
 //! - [`animation_gif`]: the leg as an animated GIF (`animation.gif`).
 //! - [`animation_html`]: the leg as an interactive HTML player (`animation.html`).
 //! - [`report`]: `index.html` with all of the above for several tasks.

@@ -1,13 +1,17 @@
-//! The implicit-Euler hybrid simulator of PROBLEM.md §3.
+//! The implicit-Euler hybrid simulator of PROBLEM.md §3, and the continuous replay of §9.
 //!
 //! Each step solves the implicit equations of [`crate::model::step`] by Newton's method for
 //! `x_{k+1}` (and, when the step arrives at a stance knot, for the contact force `λ_k`, with
 //! the foot-pin conditions of [`crate::model::contact`] as extra equations). A rollout chains
-//! the steps over a mode schedule. The simulator knows nothing of optimization.
+//! the steps over a mode schedule. [`continuous`] replays a plan's controls through the
+//! continuous hybrid dynamics by RK4 instead ([`replay_continuous`]). The simulator knows
+//! nothing of optimization.
 
+pub mod continuous;
 mod newton;
 mod rollout;
 
+pub use continuous::{ContinuousOptions, ContinuousReplay, replay_continuous};
 pub use newton::{StepOutcome, simulate_step};
 pub use rollout::{Rollout, SimOptions, simulate};
 
@@ -45,6 +49,15 @@ pub enum SimError {
     FootNotOnGround {
         /// Foot height p_f,y of the initial state, m.
         height: f64,
+    },
+    /// A linear system of the continuous dynamics is singular or has a non-finite
+    /// solution (only non-physical parameters or states cause that).
+    #[error("singular {system} in step {step} (knot {step} -> {})", step + 1)]
+    Singular {
+        /// Step index k (from knot k to knot k+1).
+        step: usize,
+        /// Which system: `pinned-foot dynamics`, `mass matrix` or `impact`.
+        system: &'static str,
     },
     /// Newton's method did not reach the residual tolerance.
     #[error(
