@@ -26,7 +26,12 @@ pub struct ReplayArgs {
     #[arg(long, default_value_t = ContinuousOptions::default().substeps)]
     pub substeps: usize,
     /// Baumgarte rate ω (1/s) that holds the pinned foot on its point in stance.
-    #[arg(long, value_name = "OMEGA", default_value_t = ContinuousOptions::default().baumgarte_omega)]
+    #[arg(
+        long,
+        value_name = "OMEGA",
+        allow_hyphen_values = true,
+        default_value_t = ContinuousOptions::default().baumgarte_omega
+    )]
     pub baumgarte_omega: f64,
 }
 
