@@ -5,7 +5,7 @@
 //! h), the leg moves under one of two continuous dynamics:
 //!
 //! - **stance**, the foot pinned at `p*` (its position when the stance began), with the
-//!   Baumgarte-stabilized constraint of [`pinned`]:
+//!   Baumgarte-stabilized constraint of [`pinned_dynamics`]:
 //!
 //!   ```text
 //!   [M  −J_fᵀ] [q̈]   [B u − C(q, q̇)                               ]
@@ -15,11 +15,11 @@
 //! - **flight**, the free dynamics `M q̈ = B u − C` with λ = 0 (and τa = 0 for the knee
 //!   actuation, [`crate::model::Actuation::effective_control`]),
 //!
-//! each integrated by classical fourth-order Runge–Kutta ([`rk4`]) with a fixed number of
+//! each integrated by classical fourth-order Runge–Kutta with a fixed number of
 //! substeps per h. Which one acts on step k (knot k → k+1) follows the plan's modes: stance
 //! if knots k and k+1 are both stance; flight if knot k+1 is flight (a take-off from a stance
 //! knot k, or within a flight); a step from a flight knot into a stance knot is flown and
-//! ends with the plastic [`impact`] at knot k+1, which pins the foot at
+//! ends with the [`plastic_impact`] at knot k+1, which pins the foot at
 //! `p* = (p_f,x(q⁻), 0)` whatever its height there. See [`replay_continuous`].
 //!
 //! Only the model layer is used; nothing here knows of plans, files or tasks.
