@@ -12,6 +12,7 @@
 
 use crate::io::{SolutionFile, SolverRecord, diagnostics_of, task_of};
 use crate::model::{Actuation, Control, State};
+use crate::ocp::Scheme;
 use crate::ocp::cost::trajectory_cost;
 use crate::ocp::diagnostics::FlightMomentum;
 use crate::pipeline::PipelineError;
@@ -155,8 +156,9 @@ pub struct ReplayReport {
     /// knots (after the impact at a landing knot), `u` the controls that acted (τa = 0 on
     /// flown steps with the knee actuation), `lambda` one force per step (on a stance step
     /// its value at the step's end; zero into flight; on a landing step the impulse / h),
-    /// `solver` = `continuous-replay` / `simulated` with the replay's cost, and its own
-    /// diagnostics.
+    /// `solver` = `continuous-replay` / `simulated` with the replay's cost, its own
+    /// diagnostics, no `x_mid` / `nu` and `params.scheme` the default `implicit-euler` (the
+    /// file format ties those arrays to the scheme; the replay is neither scheme).
     pub replayed: SolutionFile,
 }
 
@@ -303,11 +305,11 @@ pub fn replay_file(
     replayed.x = replay.x.iter().map(|x| (*x).into()).collect();
     replayed.u = replay.u.iter().map(|u| (*u).into()).collect();
     replayed.lambda = replay.step_forces().iter().map(|l| (*l).into()).collect();
-    // Arrays of the plan's own scheme (Hermite–Simpson's collocation states and
-    // projections) say nothing about the replay.
-    for key in ["x_mid", "nu"] {
-        replayed.extra.remove(key);
-    }
+    // The arrays of a Hermite–Simpson plan (collocation states, projections) say nothing
+    // about the replay; a file without them is recorded under the default scheme.
+    replayed.x_mid = None;
+    replayed.nu = None;
+    replayed.params.scheme = Scheme::default();
     replayed.solver = SolverRecord {
         name: REPLAY_SOLVER_NAME.into(),
         status: "simulated".into(),

@@ -4,11 +4,12 @@
 #![allow(clippy::needless_range_loop)]
 
 use hopper::io::{SolutionFile, diagnostics_of};
+use hopper::model::dynamics::{foot_velocity, impact, join_state};
 use hopper::model::{Actuation, Control, Mode, Params, State, kinematics, quantities};
 use hopper::ocp::tasks;
 use hopper::pipeline::{Backend, default_native_options, solve_task};
 use hopper::replay::{REPLAY_SOLVER_NAME, replay_file};
-use hopper::sim::continuous::{StepDynamics, pinned_dynamics, plastic_impact};
+use hopper::sim::continuous::{StepDynamics, stance_dynamics};
 use hopper::sim::{ContinuousOptions, ContinuousReplay, SimError, replay_continuous};
 use nalgebra::{Vector2, Vector4};
 
@@ -147,7 +148,7 @@ fn a_leg_standing_straight_up_at_rest_carries_its_weight() {
     let params = Params::default();
     // both links vertical, link 1's centre ½ l1 above the foot at the origin
     let x = State::from([0.0, 0.5, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]);
-    let pinned = pinned_dynamics(
+    let pinned = stance_dynamics(
         &params,
         Actuation::Seed,
         &x,
@@ -185,16 +186,15 @@ fn the_impact_conserves_angular_momentum_about_the_foot_and_stops_it() {
             x[4 + j] = v[j];
         }
         let foot = kinematics::foot(&params, &coords(&x));
-        let impact = plastic_impact(&params, &x).unwrap();
-        let after = impact.x_after;
-        assert_eq!(coords(&after), coords(&x));
+        let (v_after, impulse) = impact(&params, &x).unwrap();
+        let after = join_state(&coords(&x), &v_after);
         let before_l = angular_momentum_about(&params, &x, &foot);
         let after_l = angular_momentum_about(&params, &after, &foot);
         assert!(
             (after_l - before_l).abs() <= 1e-12 * before_l.abs().max(1.0),
             "case {i}: {before_l} -> {after_l}"
         );
-        let foot_v = hopper::model::dynamics::foot_velocity(&params, &after);
+        let foot_v = foot_velocity(&params, &after);
         assert!(
             foot_v.amax() <= 1e-12,
             "case {i}: foot still moves {foot_v}"
@@ -202,7 +202,7 @@ fn the_impact_conserves_angular_momentum_about_the_foot_and_stops_it() {
         // the impulse changes the momentum of the whole leg
         let dp =
             quantities::linear_momentum(&params, &after) - quantities::linear_momentum(&params, &x);
-        assert!((dp - impact.impulse).amax() <= 1e-12, "case {i}");
+        assert!((dp - impulse).amax() <= 1e-12, "case {i}");
         // plastic: kinetic energy is lost, never gained
         let (t0, t1) = (
             quantities::kinetic_energy(&params, &x),
@@ -287,6 +287,8 @@ fn the_knee_leg_conserves_angular_momentum_in_flight_without_its_ankle() {
     assert_eq!(td.foot_height, foot[1]);
     assert_eq!(td.pin, Vector2::new(foot[0], 0.0));
     assert_eq!(r.steps[50].pin, Some(td.pin));
+    assert!(foot_velocity(&task.params, &td.x_before).amax() > 0.1);
+    assert!(foot_velocity(&task.params, &r.x[50]).amax() <= 1e-12);
     // the file's force of the landing step is the impulse spread over the step
     let forces = r.step_forces();
     assert_eq!(forces[49], td.impulse / task.params.h);
@@ -337,4 +339,33 @@ fn invalid_options_and_schedules_are_typed_errors() {
         Err(SimError::NonFinite { what }) => assert_eq!(what, "u[3]"),
         other => panic!("{other:?}"),
     }
+}
+
+#[test]
+fn a_hermite_simpson_plan_of_the_physical_leg_is_confirmed() {
+    // PROBLEM.md §9: the physical tasks, planned by Hermite–Simpson, hold up on the
+    // continuous leg (measured here: 5e-6 rad, 1.5e-6 m)
+    let plan = solved("vertical-hop-physical");
+    assert!(plan.x_mid.is_some());
+    let report = replay_file(&plan, &ContinuousOptions::default()).unwrap();
+    assert!(report.confirmed, "{:#?}", report.lines());
+    let d = report.deviation;
+    assert!(
+        d.theta1 <= 1e-3 && d.theta2 <= 1e-3 && d.center <= 1e-3,
+        "{d:?}"
+    );
+    assert!(report.force_checked);
+    let friction = report.friction.expect("the task has friction");
+    assert_eq!(friction.mu, 0.8);
+    assert!(friction.max_excess.unwrap().value <= 1.0);
+    assert!(report.min_stance_lambda_y.unwrap().value >= -1.0);
+    let flight = report.flights[0];
+    assert!(flight.replay_spread <= 1e-9, "{flight:?}");
+    assert!(report.lines().iter().any(|l| l.contains("friction cone")));
+    // the replayed file carries no collocation arrays and reads back
+    let replayed = &report.replayed;
+    assert!(replayed.x_mid.is_none() && replayed.nu.is_none());
+    replayed.validate().unwrap();
+    let again = replay_file(replayed, &ContinuousOptions::default()).unwrap();
+    assert!(again.deviation.theta1 <= 1e-12 && again.confirmed);
 }

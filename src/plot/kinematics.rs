@@ -56,6 +56,7 @@ mod tests {
             g: 9.81,
             h: 0.01,
             actuation: "seed".into(),
+            scheme: Default::default(),
         }
     }
 

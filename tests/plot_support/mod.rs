@@ -29,6 +29,7 @@ pub fn params() -> ParamsRecord {
         g: 9.81,
         h: 0.01,
         actuation: "seed".into(),
+        scheme: Default::default(),
     }
 }
 
@@ -131,6 +132,8 @@ pub fn hop(
         u,
         lambda,
         reference,
+        x_mid: None,
+        nu: None,
         x_init,
         x_goal: Some(x_init),
         weights: WeightsRecord {

@@ -2,13 +2,12 @@
 
 use nalgebra::Vector2;
 
-use crate::model::dynamics::{accelerations, foot_velocity, join_state, split_state};
+use crate::model::dynamics::{accelerations, foot_velocity, impact, join_state, split_state};
 use crate::model::kinematics::{self, Point};
 use crate::model::{Actuation, Control, Force, Mode, Params, State};
 use crate::sim::SimError;
-use crate::sim::continuous::impact::plastic_impact;
 use crate::sim::continuous::options::ContinuousOptions;
-use crate::sim::continuous::pinned::{Pinned, pinned_dynamics};
+use crate::sim::continuous::pinned::{Pinned, stance_dynamics};
 use crate::sim::continuous::rk4::rk4_step;
 
 /// Which continuous dynamics acted on a step k (knot k → k+1).
@@ -227,7 +226,7 @@ struct Held<'a> {
 impl Held<'_> {
     /// The pinned-foot dynamics at `x`, or the step's singularity error.
     fn pinned(&self, x: &State, pin: &Point, omega: f64) -> Result<Pinned, SimError> {
-        pinned_dynamics(self.params, self.actuation, x, &self.u, pin, omega).ok_or(
+        stance_dynamics(self.params, self.actuation, x, &self.u, pin, omega).ok_or(
             SimError::Singular {
                 step: self.step,
                 system: "pinned-foot dynamics",
@@ -292,7 +291,7 @@ impl Held<'_> {
 /// and the state after the impact.
 fn touch_down(params: &Params, x: &State, k: usize) -> Result<(Touchdown, State), SimError> {
     let foot = foot_of(params, x);
-    let impact = plastic_impact(params, x).ok_or(SimError::Singular {
+    let (v_after, impulse) = impact(params, x).ok_or(SimError::Singular {
         step: k,
         system: "impact",
     })?;
@@ -301,10 +300,10 @@ fn touch_down(params: &Params, x: &State, k: usize) -> Result<(Touchdown, State)
         x_before: *x,
         foot_height: foot[1],
         foot_velocity: foot_velocity(params, x),
-        impulse: impact.impulse,
+        impulse,
         pin: Point::new(foot[0], 0.0),
     };
-    Ok((touchdown, impact.x_after))
+    Ok((touchdown, join_state(&split_state(x).0, &v_after)))
 }
 
 /// Replays the controls `u` (N−1 rows, N·m, as `actuation` defines them) of a plan with
@@ -313,12 +312,12 @@ fn touch_down(params: &Params, x: &State, k: usize) -> Result<(Touchdown, State)
 /// `params.h`:
 ///
 /// - a step between two stance knots: the pinned-foot dynamics
-///   ([`pinned_dynamics`](super::pinned_dynamics)) with the foot held at `p*`, its
+///   ([`stance_dynamics`](super::stance_dynamics)) with the foot held at `p*`, its
 ///   position at `x_init` for the first stance and `(p_f,x(q⁻), 0)` after a touch-down;
 /// - a step into a flight knot (the take-off at the last stance knot before a flight, or
 ///   within the flight): the free dynamics, λ = 0, with the knee actuation's τa = 0;
 /// - a step from a flight knot into a stance knot: flown like a flight step, then the
-///   plastic impact ([`plastic_impact`](super::plastic_impact)) at knot k+1, whatever the
+///   plastic impact ([`crate::model::dynamics::impact`]) at knot k+1, whatever the
 ///   foot's height there.
 ///
 /// Every step is integrated by RK4 with `options.substeps` substeps. Knot 0 must be in

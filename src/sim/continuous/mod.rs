@@ -5,7 +5,7 @@
 //! h), the leg moves under one of two continuous dynamics:
 //!
 //! - **stance**, the foot pinned at `p*` (its position when the stance began), with the
-//!   Baumgarte-stabilized constraint of [`pinned_dynamics`]:
+//!   Baumgarte-stabilized constraint of [`stance_dynamics`]:
 //!
 //!   ```text
 //!   [M  −J_fᵀ] [q̈]   [B u − C(q, q̇)                               ]
@@ -19,13 +19,13 @@
 //! substeps per h. Which one acts on step k (knot k → k+1) follows the plan's modes: stance
 //! if knots k and k+1 are both stance; flight if knot k+1 is flight (a take-off from a stance
 //! knot k, or within a flight); a step from a flight knot into a stance knot is flown and
-//! ends with the [`plastic_impact`] at knot k+1, which pins the foot at
+//! ends with the plastic impact of [`crate::model::dynamics::impact`] at knot k+1, which
+//! pins the foot at
 //! `p* = (p_f,x(q⁻), 0)` whatever its height there. See [`replay_continuous`].
 //!
 //! Only the model layer is used; nothing here knows of plans, files or tasks.
 
 mod hybrid;
-mod impact;
 mod options;
 mod pinned;
 mod rk4;
@@ -33,6 +33,5 @@ mod rk4;
 pub use hybrid::{
     ContinuousReplay, ContinuousStep, StepDynamics, StepExtreme, Touchdown, replay_continuous,
 };
-pub use impact::{Impact, plastic_impact};
 pub use options::ContinuousOptions;
-pub use pinned::{Pinned, pinned_dynamics};
+pub use pinned::{Pinned, baumgarte_term, stance_dynamics};
