@@ -631,3 +631,170 @@ impl PinnedInverseDynamics {
         s
     }
 }
+
+/// Number of variables of a projected impulse `[θ1, θ2, d (4), μ (2)]`.
+pub const IMPULSE_VARS: usize = 8;
+
+/// A velocity jump `d = v⁺ − v⁻` at a configuration with the foot on the ground, caused by
+/// an impulse `μ` on the foot (N·s): `M(q) d = J_f(q)ᵀ μ`, written without `μ` where it is
+/// free. The first two rows of `M d = J_fᵀ μ` are `(M d)_{x,y} = μ` (J_f's first two columns
+/// are the identity); the last two, with those substituted, are the projection onto the
+/// velocities that keep the foot still, `Nᵀ M d = 0` with `N = [[−a c1, 0], [−a s1, 0],
+/// [1, 0], [0, 1]]`:
+///
+/// ```text
+///     (M d)_x − μx = 0,  (M d)_y − μy = 0                        (with_force)
+///     −K1 c1 d_x − K1 s1 d_y + K2 d_θ1 + K3 c12 d_θ2 = 0
+///     −m2 b c2 d_x − m2 b s2 d_y + m2 a b c12 d_θ1 + J2 d_θ2 = 0
+/// ```
+///
+/// with `K1 = m2 a + a mt`, `K2 = J1 + a m2 a`, `K3 = m2 a b + a m2 b`. Without the force
+/// rows μ is not a variable (the Hermite–Simpson velocity correction ν, recovered afterwards
+/// as `(M d)_{x,y}`), so no zero-curvature variable couples to three rows.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ProjectedImpulse {
+    /// Model constants.
+    pub coefficients: Coefficients,
+    /// Whether the two force rows (and μ) are present.
+    pub with_force: bool,
+}
+
+impl ProjectedImpulse {
+    /// Number of rows: 4 with the force rows, 2 without.
+    pub fn rows(&self) -> usize {
+        if self.with_force { 4 } else { 2 }
+    }
+
+    fn k(&self) -> (f64, f64, f64) {
+        let c = &self.coefficients;
+        (c.ma + c.a * c.mt, c.j1 + c.a * c.ma, c.p + c.a * c.mb)
+    }
+
+    /// The residual; only the first [`rows`](Self::rows) entries are meaningful.
+    pub fn residual(&self, z: &[f64; IMPULSE_VARS]) -> Vector4<f64> {
+        let c = &self.coefficients;
+        let t = Trig::new(z[0], z[1]);
+        let d = [z[2], z[3], z[4], z[5]];
+        let (k1, k2, k3) = self.k();
+        let ra = -k1 * t.c1 * d[0] - k1 * t.s1 * d[1] + k2 * d[2] + k3 * t.c12 * d[3];
+        let rb = -c.mb * t.c2 * d[0] - c.mb * t.s2 * d[1] + c.p * t.c12 * d[2] + c.j2 * d[3];
+        if self.with_force {
+            let m0 = c.mt * d[0] - c.ma * t.c1 * d[2] - c.mb * t.c2 * d[3];
+            let m1 = c.mt * d[1] - c.ma * t.s1 * d[2] - c.mb * t.s2 * d[3];
+            Vector4::new(m0 - z[6], m1 - z[7], ra, rb)
+        } else {
+            Vector4::new(ra, rb, 0.0, 0.0)
+        }
+    }
+
+    /// The Jacobian (rows beyond [`rows`](Self::rows) are zero).
+    pub fn jacobian(&self, z: &[f64; IMPULSE_VARS]) -> SMatrix<f64, 4, IMPULSE_VARS> {
+        let c = &self.coefficients;
+        let t = Trig::new(z[0], z[1]);
+        let d = [z[2], z[3], z[4], z[5]];
+        let (k1, k2, k3) = self.k();
+        let mut j = SMatrix::<f64, 4, IMPULSE_VARS>::zeros();
+        let r0 = if self.with_force { 2 } else { 0 };
+        if self.with_force {
+            j[(0, 0)] = c.ma * t.s1 * d[2];
+            j[(0, 1)] = c.mb * t.s2 * d[3];
+            j[(0, 2)] = c.mt;
+            j[(0, 4)] = -c.ma * t.c1;
+            j[(0, 5)] = -c.mb * t.c2;
+            j[(0, 6)] = -1.0;
+            j[(1, 0)] = -c.ma * t.c1 * d[2];
+            j[(1, 1)] = -c.mb * t.c2 * d[3];
+            j[(1, 3)] = c.mt;
+            j[(1, 4)] = -c.ma * t.s1;
+            j[(1, 5)] = -c.mb * t.s2;
+            j[(1, 7)] = -1.0;
+        }
+        j[(r0, 0)] = k1 * t.s1 * d[0] - k1 * t.c1 * d[1] - k3 * t.s12 * d[3];
+        j[(r0, 1)] = k3 * t.s12 * d[3];
+        j[(r0, 2)] = -k1 * t.c1;
+        j[(r0, 3)] = -k1 * t.s1;
+        j[(r0, 4)] = k2;
+        j[(r0, 5)] = k3 * t.c12;
+        j[(r0 + 1, 0)] = -c.p * t.s12 * d[2];
+        j[(r0 + 1, 1)] = c.mb * t.s2 * d[0] - c.mb * t.c2 * d[1] + c.p * t.s12 * d[2];
+        j[(r0 + 1, 2)] = -c.mb * t.c2;
+        j[(r0 + 1, 3)] = -c.mb * t.s2;
+        j[(r0 + 1, 4)] = c.p * t.c12;
+        j[(r0 + 1, 5)] = c.j2;
+        j
+    }
+
+    /// The Hessian of `yᵀ r` (8 × 8, symmetric); `y` has [`rows`](Self::rows) entries.
+    pub fn weighted_hessian(
+        &self,
+        z: &[f64; IMPULSE_VARS],
+        y: &[f64],
+    ) -> SMatrix<f64, IMPULSE_VARS, IMPULSE_VARS> {
+        let c = &self.coefficients;
+        let t = Trig::new(z[0], z[1]);
+        let d = [z[2], z[3], z[4], z[5]];
+        let (k1, _, k3) = self.k();
+        let (y0, y1, ya, yb) = if self.with_force {
+            (y[0], y[1], y[2], y[3])
+        } else {
+            (0.0, 0.0, y[0], y[1])
+        };
+        let mut h = SMatrix::<f64, IMPULSE_VARS, IMPULSE_VARS>::zeros();
+        let mut set = |i: usize, j: usize, v: f64| {
+            h[(i, j)] = v;
+            h[(j, i)] = v;
+        };
+        set(
+            0,
+            0,
+            y0 * c.ma * t.c1 * d[2]
+                + y1 * c.ma * t.s1 * d[2]
+                + ya * (k1 * t.c1 * d[0] + k1 * t.s1 * d[1] - k3 * t.c12 * d[3])
+                - yb * c.p * t.c12 * d[2],
+        );
+        set(0, 1, ya * k3 * t.c12 * d[3] + yb * c.p * t.c12 * d[2]);
+        set(
+            1,
+            1,
+            y0 * c.mb * t.c2 * d[3] + y1 * c.mb * t.s2 * d[3] - ya * k3 * t.c12 * d[3]
+                + yb * (c.mb * t.c2 * d[0] + c.mb * t.s2 * d[1] - c.p * t.c12 * d[2]),
+        );
+        // θ1 with d
+        set(0, 2, ya * k1 * t.s1);
+        set(0, 3, -ya * k1 * t.c1);
+        set(0, 4, y0 * c.ma * t.s1 - y1 * c.ma * t.c1 - yb * c.p * t.s12);
+        set(0, 5, -ya * k3 * t.s12);
+        // θ2 with d
+        set(1, 2, yb * c.mb * t.s2);
+        set(1, 3, -yb * c.mb * t.c2);
+        set(1, 4, yb * c.p * t.s12);
+        set(1, 5, y0 * c.mb * t.s2 - y1 * c.mb * t.c2 + ya * k3 * t.s12);
+        h
+    }
+
+    /// Positions `(row, col)` that [`jacobian`](Self::jacobian) may fill.
+    pub fn jacobian_pattern(&self) -> Vec<(usize, usize)> {
+        let mut out = Vec::new();
+        let r0 = if self.with_force {
+            out.extend([(0, 0), (0, 1), (0, 2), (0, 4), (0, 5), (0, 6)]);
+            out.extend([(1, 0), (1, 1), (1, 3), (1, 4), (1, 5), (1, 7)]);
+            2
+        } else {
+            0
+        };
+        for r in [r0, r0 + 1] {
+            out.extend((0..6).map(|c| (r, c)));
+        }
+        out
+    }
+
+    /// Lower-triangle positions that [`weighted_hessian`](Self::weighted_hessian) may fill.
+    pub fn hessian_pattern(&self) -> Vec<(usize, usize)> {
+        let mut out = vec![(0, 0), (1, 0), (1, 1)];
+        for c in 2..6 {
+            out.push((c, 0));
+            out.push((c, 1));
+        }
+        out
+    }
+}
