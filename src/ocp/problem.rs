@@ -231,30 +231,9 @@ impl HopperNlp {
                 .map(|k| State::from_column_slice(&w[l.extra(k) + hs_var::Z..][..8]))
                 .collect(),
             nu: (0..extras)
-                .map(|k| self.velocity_correction(w, k))
+                .map(|k| Force::from_column_slice(&w[l.extra(k) + hs_var::NU..][..2]))
                 .collect(),
         }
-    }
-
-    /// The Hermite–Simpson velocity correction ν_k of a stance step (N·s, PROBLEM.md §9):
-    /// `(M(q_{k+1}) (v_{k+1} − ṽ_{k+1}))_{x,y}`; zero on the other steps.
-    fn velocity_correction(&self, w: &[f64], k: usize) -> Force {
-        if self.task.step_kind(k) != StepKind::Stance {
-            return Force::zeros();
-        }
-        let l = &self.layout;
-        let x = l.state(w, k + 1);
-        let e = l.extra(k) + hs_var::V_TILDE;
-        let jump = nalgebra::Vector4::new(
-            x[4] - w[e],
-            x[5] - w[e + 1],
-            x[6] - w[e + 2],
-            x[7] - w[e + 3],
-        );
-        let k_ = crate::model::dynamics::Coefficients::new(&self.task.params);
-        let t = crate::model::dynamics::Trig::new(x[2], x[3]);
-        let mv = crate::model::dynamics::mass_matrix(&k_, &t) * jump;
-        Force::new(mv[0], mv[1])
     }
 
     /// `(family name, first row, number of rows)` of every constraint family.
@@ -303,7 +282,9 @@ impl Nlp for HopperNlp {
                 fix(lower, upper, l.u(k) + i);
             }
             if task.scheme == Scheme::HermiteSimpson && kind != StepKind::Stance {
-                // No pinned foot outside a stance step.
+                // No velocity correction, and no pinned foot, outside a stance step.
+                fix(lower, upper, l.extra(k) + hs_var::NU);
+                fix(lower, upper, l.extra(k) + hs_var::NU + 1);
                 if self.pinned_forces {
                     let first = hermite_simpson::pinned_point(l, k, 0);
                     for j in first..first + 3 * hs_var::PINNED_POINT {

@@ -8,9 +8,6 @@
 //!     end_velocity   into flight:  v_{k+1} − ṽ_{k+1}                          = 0
 //!                    stance step:  M(q_{k+1})(v_{k+1} − ṽ_{k+1}) − J_fᵀ ν_k    = 0,  J_f v_{k+1} = 0
 //!                    landing:      M(q_{k+1})(v_{k+1} − ṽ_{k+1}) − h J_fᵀ λ_k  = 0,  J_f v_{k+1} = 0
-//!                    (ν_k is not a variable: the stance rows are written as their projection
-//!                    onto the foot-fixed velocities, and ν_k = (M (v_{k+1} − ṽ_{k+1}))_{x,y}
-//!                    follows; see [`ProjectedImpulse`])
 //!     pinned_force   M a(α) + C − B u_k − J_fᵀ λ_c = 0   at x_k, z_k, x_{k+1} of every stance
 //!                    step (when unilateral contact or friction bind λ_c), a(α) the
 //!                    acceleration with angular part α and zero foot acceleration
@@ -22,13 +19,12 @@
 
 use crate::model::Params;
 use crate::model::inverse_dynamics::{
-    FootRate, Form, InverseDynamics, PINNED_VARS, PinnedInverseDynamics, ProjectedImpulse,
-    pinned_col,
+    FootRate, Form, InverseDynamics, PINNED_VARS, PinnedInverseDynamics, pinned_col,
 };
 use crate::model::{Actuation, Mode};
 use crate::ocp::StepKind;
 use crate::ocp::constraints::ConstraintFamily;
-use crate::ocp::constraints::points::{Block, Image, PointFamily, unit};
+use crate::ocp::constraints::points::{Block, IdImages, Image, PointFamily, plain};
 use crate::ocp::layout::Layout;
 
 /// Offsets of a step's extra variables (from [`Layout::extra`]).
@@ -37,23 +33,25 @@ pub mod var {
     pub const Z: usize = 0;
     /// End velocity before the correction, ṽ_{k+1} (4).
     pub const V_TILDE: usize = 8;
+    /// Velocity correction ν_k (2), N·s.
+    pub const NU: usize = 12;
     /// Accelerations at x_k (4).
-    pub const A_START: usize = 12;
+    pub const A_START: usize = 14;
     /// Accelerations at z_k (4).
-    pub const A_MID: usize = 16;
+    pub const A_MID: usize = 18;
     /// Accelerations at x̃_{k+1} (4).
-    pub const A_END: usize = 20;
+    pub const A_END: usize = 22;
     /// Extras without the pinned-foot contact forces.
-    pub const BASE: usize = 24;
+    pub const BASE: usize = 26;
     /// First of three pinned-foot points `[α (2), λ_c (2)]` (at x_k, z_k, x_{k+1}): the
     /// angular accelerations and the contact force of the pinned foot.
-    pub const PINNED: usize = 24;
+    pub const PINNED: usize = 26;
     /// Variables per pinned-foot point.
     pub const PINNED_POINT: usize = 4;
     /// λ_c within a pinned-foot point.
     pub const PINNED_FORCE: usize = 2;
     /// Extras with the pinned-foot contact forces.
-    pub const WITH_PINNED: usize = 36;
+    pub const WITH_PINNED: usize = 38;
 }
 
 /// Number of extra variables per step: with or without the pinned-foot forces.
@@ -89,16 +87,16 @@ impl StatePoint {
     }
 }
 
-impl HermiteSimpson<'_> {
-    fn coefficients(&self) -> crate::model::dynamics::Coefficients {
-        crate::model::dynamics::Coefficients::new(self.params)
-    }
+fn images(indices: [usize; 4]) -> [Image; 4] {
+    indices.map(|g| vec![(g, 1.0)])
+}
 
-    fn dynamics_model(&self) -> InverseDynamics {
+impl HermiteSimpson<'_> {
+    fn dynamics_model(&self, form: Form) -> InverseDynamics {
         InverseDynamics {
-            coefficients: self.coefficients(),
+            coefficients: crate::model::dynamics::Coefficients::new(self.params),
             input: self.actuation.input_matrix(),
-            form: Form::Dynamics,
+            form,
         }
     }
 
@@ -117,26 +115,31 @@ impl HermiteSimpson<'_> {
         [StatePoint::at(l.x(k)), StatePoint::at(e + var::Z), end]
     }
 
-    /// `accelerations`: the inverse dynamics at the three points of every step, over
-    /// `[q, v, a, u, λ̂]`.
+    /// `accelerations`: the inverse dynamics at the three points of every step.
     pub(crate) fn accelerations(&self) -> Box<dyn ConstraintFamily> {
         let l = &self.layout;
-        let model = self.dynamics_model();
+        let model = self.dynamics_model(Form::Dynamics);
         let mut blocks = Vec::with_capacity(3 * l.steps());
         for k in 0..l.steps() {
             let e = l.extra(k);
             let stance = self.kind(k) == StepKind::Stance;
+            let lambda = if stance {
+                plain::<2>(l.lambda(k))
+            } else {
+                [Vec::new(), Vec::new()]
+            };
             let accel = [var::A_START, var::A_MID, var::A_END];
             for (point, a) in self.points(k).into_iter().zip(accel) {
-                let mut images = unit(point.q.into_iter().chain(point.v));
-                images.extend(unit(e + a..e + a + 4));
-                images.extend(unit([l.u(k), l.u(k) + 1]));
-                if stance {
-                    images.extend(unit([l.lambda(k), l.lambda(k) + 1]));
-                } else {
-                    images.extend([Vec::new(), Vec::new()]);
-                }
-                blocks.push(Block::model(model, images));
+                blocks.push(Block::inverse_dynamics(
+                    model,
+                    IdImages {
+                        q: point.q,
+                        v: images(point.v),
+                        a: plain::<4>(e + a),
+                        u: Some([l.u(k), l.u(k) + 1]),
+                        lambda: lambda.clone(),
+                    },
+                ));
             }
         }
         Box::new(PointFamily {
@@ -183,10 +186,11 @@ impl HermiteSimpson<'_> {
     }
 
     /// `end_velocity`: v_{k+1} from ṽ_{k+1}: equal into flight, projected onto the pinned
-    /// foot's constraint in stance, changed by the impact h λ_k at a landing.
+    /// foot's constraint by ν_k in stance, by the impact h λ_k at a landing.
     pub(crate) fn end_velocity(&self) -> Box<dyn ConstraintFamily> {
         let l = &self.layout;
         let h = self.params.h;
+        let impulse_model = self.dynamics_model(Form::Impulse);
         let foot = FootRate {
             half_l1: 0.5 * self.params.l1,
             acceleration: false,
@@ -195,39 +199,39 @@ impl HermiteSimpson<'_> {
         for k in 0..l.steps() {
             let e = l.extra(k);
             let next = StatePoint::at(l.x(k + 1));
-            let kind = self.kind(k);
-            if kind == StepKind::Flight {
-                let entries = (0..4)
-                    .flat_map(|i| [(i, next.v[i], 1.0), (i, e + var::V_TILDE + i, -1.0)])
-                    .collect();
-                blocks.push(Block::Linear { rows: 4, entries });
-                continue;
-            }
-            let landing = kind == StepKind::Landing;
-            let mut images = unit([next.q[2], next.q[3]]);
-            images.extend((0..4).map(|i| vec![(next.v[i], 1.0), (e + var::V_TILDE + i, -1.0)]));
-            if landing {
-                images.extend((0..2).map(|i| vec![(l.lambda(k) + i, h)]));
-            } else {
-                images.extend([Vec::new(), Vec::new()]);
-            }
-            blocks.push(Block::model(
-                ProjectedImpulse {
-                    coefficients: self.coefficients(),
-                    with_force: landing,
+            let jump: [Image; 4] =
+                std::array::from_fn(|i| vec![(next.v[i], 1.0), (e + var::V_TILDE + i, -1.0)]);
+            let impulse: [Image; 2] = match self.kind(k) {
+                StepKind::Flight => {
+                    let entries = (0..4)
+                        .flat_map(|i| [(i, next.v[i], 1.0), (i, e + var::V_TILDE + i, -1.0)])
+                        .collect();
+                    blocks.push(Block::Linear { rows: 4, entries });
+                    continue;
+                }
+                StepKind::Stance => plain::<2>(e + var::NU),
+                StepKind::Landing => std::array::from_fn(|i| vec![(l.lambda(k) + i, h)]),
+            };
+            blocks.push(Block::inverse_dynamics(
+                impulse_model,
+                IdImages {
+                    q: next.q,
+                    v: std::array::from_fn(|_| Vec::new()),
+                    a: jump,
+                    u: None,
+                    lambda: impulse,
                 },
-                images,
             ));
-            blocks.push(Block::model(
-                foot,
-                vec![
+            blocks.push(Block::Foot {
+                model: foot,
+                images: [
                     vec![(next.q[2], 1.0)],
                     Vec::new(),
                     vec![(next.v[0], 1.0)],
                     vec![(next.v[1], 1.0)],
                     vec![(next.v[2], 1.0)],
                 ],
-            ));
+            });
         }
         Box::new(PointFamily {
             name: "end_velocity",
@@ -241,7 +245,7 @@ impl HermiteSimpson<'_> {
     pub(crate) fn pinned_force(&self) -> Box<dyn ConstraintFamily> {
         let l = &self.layout;
         let model = PinnedInverseDynamics {
-            dynamics: self.dynamics_model(),
+            dynamics: self.dynamics_model(Form::Dynamics),
         };
         let mut blocks = Vec::new();
         for k in (0..l.steps()).filter(|&k| self.kind(k) == StepKind::Stance) {
@@ -249,7 +253,7 @@ impl HermiteSimpson<'_> {
             let end = StatePoint::at(l.x(k + 1));
             for (j, point) in [start, mid, end].into_iter().enumerate() {
                 let base = pinned_point(l, k, j);
-                let mut images: Vec<Image> = vec![Vec::new(); PINNED_VARS];
+                let mut images: [Image; PINNED_VARS] = std::array::from_fn(|_| Vec::new());
                 for i in 0..4 {
                     images[pinned_col::Q + i] = vec![(point.q[i], 1.0)];
                     images[pinned_col::V + i] = vec![(point.v[i], 1.0)];
@@ -259,7 +263,7 @@ impl HermiteSimpson<'_> {
                     images[pinned_col::U + i] = vec![(l.u(k) + i, 1.0)];
                     images[pinned_col::LAMBDA + i] = vec![(base + var::PINNED_FORCE + i, 1.0)];
                 }
-                blocks.push(Block::model(model, images));
+                blocks.push(Block::pinned(model, images));
             }
         }
         Box::new(PointFamily {
@@ -269,7 +273,7 @@ impl HermiteSimpson<'_> {
     }
 }
 
-/// Global index of the first variable (α) of pinned-foot point `j` (0: x_k, 1: z_k,
+/// Global index of the first variable (a_c) of pinned-foot point `j` (0: x_k, 1: z_k,
 /// 2: x_{k+1}) of step k.
 pub(crate) fn pinned_point(layout: &Layout, k: usize, j: usize) -> usize {
     layout.extra(k) + var::PINNED + j * var::PINNED_POINT
