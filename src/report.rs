@@ -1,18 +1,22 @@
 //! The report job behind `hopper report`: solve tasks, replay each solution's controls
-//! through the simulator (PROBLEM.md §3) and write the HTML report of
+//! through the continuous hybrid leg (PROBLEM.md §9, [`crate::replay`]) and, for an
+//! implicit-Euler plan, through the simulator (§3), and write the HTML report of
 //! [`crate::plot::report`] with every figure, animation and data file.
 //!
-//! A task that does not converge is still reported (its status shows on the page); only a
-//! task that cannot be solved at all (an invalid task or solver option) or an output that
-//! cannot be written stops the job.
+//! A task that does not converge is still reported (its status shows on the page), and so is
+//! a replay that cannot be carried out (its reason shows); only a task that cannot be solved
+//! at all (an invalid task or solver option) or an output that cannot be written stops the
+//! job.
 
 use std::path::{Path, PathBuf};
 
 use crate::io::SolutionFile;
-use crate::ocp::Task;
+use crate::ocp::{Scheme, Task};
 use crate::pipeline::{Backend, SolveError, replay, solve_task};
 use crate::plot::PlotError;
 use crate::plot::report::{ReportEntry, write_report};
+use crate::replay::{Deviation, replay_file};
+use crate::sim::ContinuousOptions;
 use crate::solver::SolveStatus;
 
 /// Why the report job stopped.
@@ -50,8 +54,22 @@ pub struct TaskSummary {
     /// Wall time of the solve, s.
     pub solve_seconds: f64,
     /// Largest |x_replay − x| over every knot and all eight state components (m, rad, m/s,
-    /// rad/s) of the simulator's replay of the solution's controls, or why the replay failed.
-    pub replay_deviation: Result<f64, String>,
+    /// rad/s) of the simulator's replay of the solution's controls, or why the replay failed;
+    /// `None` for a Hermite–Simpson plan, which has no such replay (the simulator integrates
+    /// implicit Euler).
+    pub replay_deviation: Option<Result<f64, String>>,
+    /// What the continuous replay of the solution's controls found (PROBLEM.md §9), or why
+    /// it could not be carried out.
+    pub continuous: Result<ContinuousVerdict, String>,
+}
+
+/// The outcome of a plan's continuous replay (PROBLEM.md §9, [`crate::replay::ReplayReport`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ContinuousVerdict {
+    /// The largest deviations of the replay from the plan over all knots (rad, rad, m).
+    pub deviation: Deviation,
+    /// Whether the replay confirms the plan under the default tolerances.
+    pub confirmed: bool,
 }
 
 impl TaskSummary {
@@ -86,9 +104,11 @@ fn state_deviation(a: &SolutionFile, b: &SolutionFile) -> f64 {
 }
 
 /// Solves every task of `tasks` with `backend`, replays each solution through the
-/// simulator, and writes the report into `dir` (see [`write_report`]: `dir/index.html`
-/// and one sub-directory per task with `solution.json`, `simulation.json`, figures and
-/// animations). `note` is shown under the report's introduction as plain text (what was
+/// continuous hybrid leg ([`replay_file`] with the default [`ContinuousOptions`]) and, for
+/// an implicit-Euler plan, through the simulator, and writes the report into `dir` (see
+/// [`write_report`]: `dir/index.html` and one sub-directory per task with `solution.json`,
+/// `simulation.json` (implicit Euler only), `replay.json`, figures and animations; a
+/// physical task is shown beside its paper counterpart when both are solved). `note` is shown under the report's introduction as plain text (what was
 /// run, e.g. the command line). `progress` is called after each task is solved.
 ///
 /// # Errors
@@ -109,15 +129,19 @@ pub fn solve_and_report(
             task: task.name.clone(),
             source,
         })?;
-        let (replay_file, replay_deviation) = match replay(&outcome.file) {
-            Ok(sim) => {
-                let dev = state_deviation(&outcome.file, &sim.file);
-                (Some(sim.file), Ok(dev))
-            }
-            Err(e) => (None, Err(e.to_string())),
-        };
+        // The simulator integrates implicit Euler: it checks that transcription only.
+        let simulated = (outcome.file.params.scheme == Scheme::ImplicitEuler).then(|| {
+            replay(&outcome.file)
+                .map(|sim| {
+                    let dev = state_deviation(&outcome.file, &sim.file);
+                    (sim.file, dev)
+                })
+                .map_err(|e| e.to_string())
+        });
+        let continuous =
+            replay_file(&outcome.file, &ContinuousOptions::default()).map_err(|e| e.to_string());
         let mut notes = Vec::new();
-        if let Err(e) = &replay_deviation {
+        if let Some(Err(e)) = &simulated {
             notes.push(format!("The simulator could not replay the controls: {e}"));
         }
         if outcome.result.status != SolveStatus::Converged {
@@ -135,14 +159,28 @@ pub fn solve_and_report(
             max_constraint_violation: outcome.residuals.max(),
             dual_infeasibility: outcome.result.dual_infeasibility,
             solve_seconds: outcome.solve_seconds,
-            replay_deviation: replay_deviation.clone(),
+            replay_deviation: simulated
+                .as_ref()
+                .map(|r| r.as_ref().map(|(_, d)| *d).map_err(Clone::clone)),
+            continuous: continuous
+                .as_ref()
+                .map(|r| ContinuousVerdict {
+                    deviation: r.deviation,
+                    confirmed: r.confirmed,
+                })
+                .map_err(Clone::clone),
         };
         progress(&summary);
         summaries.push(summary);
+        let (sim_file, replay_deviation) = match simulated {
+            Some(Ok((file, dev))) => (Some(file), Some(dev)),
+            _ => (None, None),
+        };
         entries.push(ReportEntry {
             solution: outcome.file,
-            replay: replay_file,
-            replay_deviation: replay_deviation.ok(),
+            replay: sim_file,
+            replay_deviation,
+            continuous: Some(continuous),
             notes,
         });
     }

@@ -253,12 +253,14 @@ fn report_initialises_every_player_without_console_errors() {
             solution: hop.clone(),
             replay: None,
             replay_deviation: None,
+            continuous: None,
             notes: Vec::new(),
         },
         ReportEntry {
             solution: flip.clone(),
             replay: Some(flip.clone()),
             replay_deviation: Some(0.0),
+            continuous: None,
             notes: Vec::new(),
         },
     ];

@@ -28,18 +28,21 @@ fn report_holds_every_task_and_links_only_local_files_that_exist() {
             solution: dyn_sol,
             replay: Some(replay),
             replay_deviation: Some(1e-9),
+            continuous: None,
             notes: Vec::new(),
         },
         ReportEntry {
             solution: vertical_hop(),
             replay: None,
             replay_deviation: None,
+            continuous: None,
             notes: Vec::new(),
         },
         ReportEntry {
             solution: flip.clone(),
             replay: None,
             replay_deviation: None,
+            continuous: None,
             notes: Vec::new(),
         },
         // The same task twice gets its own directory.
@@ -47,6 +50,7 @@ fn report_holds_every_task_and_links_only_local_files_that_exist() {
             solution: vertical_hop(),
             replay: None,
             replay_deviation: None,
+            continuous: None,
             notes: Vec::new(),
         },
     ];
@@ -186,6 +190,7 @@ fn signs_of_an_unphysical_motion_are_measured_and_flagged() {
             solution: sol.clone(),
             replay: None,
             replay_deviation: None,
+            continuous: None,
             notes: vec!["The simulator could not replay <this>.".into()],
         },
         ReportEntry {
@@ -196,14 +201,16 @@ fn signs_of_an_unphysical_motion_are_measured_and_flagged() {
             },
             replay: None,
             replay_deviation: None,
+            continuous: None,
             notes: Vec::new(),
         },
     ];
     let dir = out_dir("report_physicality");
     let html = std::fs::read_to_string(write_report(&dir, &entries, "").unwrap()).unwrap();
     let cells = summary_cells(&html, "vertical-hop");
-    assert_eq!(cells.len(), 12, "{cells:?}");
-    // status … replay deviation, then lowest point, smallest λy, |λx|/λy, torques, L spread.
+    assert_eq!(cells.len(), 15, "{cells:?}");
+    // status … replay deviation, then lowest point, smallest λy, |λx|/λy, torques, L spread,
+    // then the continuous replay's |Δθ|, centre distance and verdict.
     let (low, ly, ratio, torque) = (7, 8, 9, 10);
     let shown: f64 = cells[low]
         .trim_start_matches(" class=\"warn\">")
@@ -241,6 +248,7 @@ fn signs_of_an_unphysical_motion_are_measured_and_flagged() {
         solution: allowed,
         replay: None,
         replay_deviation: None,
+        continuous: None,
         notes: Vec::new(),
     };
     let limits = std::fs::read_to_string(write_report(&dir, &[entry], "").unwrap()).unwrap();

@@ -6,15 +6,17 @@ use std::process::ExitCode;
 use anyhow::Context;
 use clap::{Args, Parser};
 use hopper::ocp::Task;
-use hopper::ocp::tasks::{BUILTIN_TASKS, builtin};
+use hopper::ocp::tasks::{BUILTIN_TASKS, PHYSICAL_TASKS, builtin};
 use hopper::pipeline::Backend;
 use hopper::report::{TaskSummary, solve_and_report};
 
 use super::solve::{SolveArgs, SolverChoice};
 
-/// Solve the five tasks of the paper, replay each through the simulator, and write an HTML
-/// report (DIR/index.html) with animations, figures and solution files. Exit status 1 if a
-/// task did not converge (the report is written all the same).
+/// Solve the five tasks of the paper and the four physical ones, replay each plan through the
+/// continuous hybrid leg (PROBLEM.md §9; the implicit-Euler plans also through the
+/// simulator), and write an HTML report (DIR/index.html) with animations, figures and
+/// solution files, each physical task beside the paper task of the same motion. Exit status
+/// 1 if a task did not converge (the report is written all the same).
 #[derive(Debug, Args)]
 pub struct ReportArgs {
     /// Output directory of the report.
@@ -23,7 +25,8 @@ pub struct ReportArgs {
     /// NLP solver, with the default options of `hopper solve`.
     #[arg(long, value_enum, default_value_t = SolverChoice::Native)]
     pub solver: SolverChoice,
-    /// Physical-leg options (PROBLEM.md §6), added to every task.
+    /// Physical-leg options (PROBLEM.md §6), added to every task (the physical tasks keep
+    /// their own and gain these).
     #[command(flatten)]
     pub physics: super::physics::PhysicsArgs,
     /// Iteration limit of each solve.
@@ -40,6 +43,7 @@ impl ReportArgs {
     fn tasks(&self) -> anyhow::Result<Vec<Task>> {
         BUILTIN_TASKS
             .iter()
+            .chain(&PHYSICAL_TASKS)
             .map(|&name| {
                 let mut task =
                     builtin(name).with_context(|| format!("built-in task `{name}` is missing"))?;
@@ -90,12 +94,26 @@ fn backend(choice: SolverChoice, max_iter: usize) -> anyhow::Result<Backend> {
 }
 
 fn print_summary(s: &TaskSummary) {
-    let replay = match &s.replay_deviation {
-        Ok(d) => format!("replay deviation {d:.2e}"),
-        Err(e) => format!("replay failed: {e}"),
+    let continuous = match &s.continuous {
+        Ok(c) => format!(
+            "continuous replay {} (|Δθ| {:.2e} rad, centre {:.2e} m)",
+            if c.confirmed {
+                "confirmed"
+            } else {
+                "not confirmed"
+            },
+            c.deviation.theta1.max(c.deviation.theta2),
+            c.deviation.center
+        ),
+        Err(e) => format!("continuous replay failed: {e}"),
+    };
+    let simulator = match &s.replay_deviation {
+        Some(Ok(d)) => format!("simulator replay deviation {d:.2e}"),
+        Some(Err(e)) => format!("simulator replay failed: {e}"),
+        None => "no simulator replay (hermite-simpson)".to_string(),
     };
     println!(
-        "{:<13} status {:<17} iterations {:>4}  cost {:>14.6}  max constraint {:.2e}  max dual {:.2e}  {replay}",
+        "{:<21} status {:<17} iterations {:>4}  cost {:>14.6}  max constraint {:.2e}  max dual {:.2e}  {continuous}  {simulator}",
         s.task,
         s.status.as_str(),
         s.iterations,

@@ -224,9 +224,56 @@ pub fn write_animation_gif(
 ) -> Result<GifAnimation, PlotError> {
     options.validate()?;
     checked(sol, "solution")?;
+    write_gif(sol, Scene::new(sol), path, options)
+}
+
+/// Writes the animations of several solutions, each to its path, as
+/// [`write_animation_gif`] does, but on one scale: every GIF's view box holds every frame of
+/// all of them, so that the GIFs have the same size and metres per pixel and can be
+/// compared side by side (a plan and its replay, two plans of one motion). Returns what
+/// each wrote, in order.
+///
+/// # Errors
+/// As [`write_animation_gif`], for the first solution or file that fails; nothing is
+/// written if a solution is invalid.
+pub fn write_animation_gifs_on_one_scale(
+    items: &[(&SolutionFile, &Path)],
+    options: &GifOptions,
+) -> Result<Vec<GifAnimation>, PlotError> {
+    options.validate()?;
+    for (sol, _) in items {
+        checked(sol, "solution")?;
+    }
+    let scenes: Vec<Scene> = items.iter().map(|(sol, _)| Scene::new(sol)).collect();
+    let view = scenes.iter().map(|s| s.view).reduce(|a, b| {
+        [
+            a[0].min(b[0]),
+            a[1].max(b[1]),
+            a[2].min(b[2]),
+            a[3].max(b[3]),
+        ]
+    });
+    items
+        .iter()
+        .zip(scenes)
+        .map(|((sol, path), mut scene)| {
+            if let Some(v) = view {
+                scene.view = v;
+            }
+            write_gif(sol, scene, path, options)
+        })
+        .collect()
+}
+
+/// Draws and encodes the frames of a validated `sol` in `scene` (options validated).
+fn write_gif(
+    sol: &SolutionFile,
+    scene: Scene,
+    path: &Path,
+    options: &GifOptions,
+) -> Result<GifAnimation, PlotError> {
     font::ensure_registered()?;
     ensure_parent(path)?;
-    let scene = Scene::new(sol);
     let [x_min, x_max, y_min, y_max] = scene.view;
     let (dx, dy) = ((x_max - x_min).max(1e-6), (y_max - y_min).max(1e-6));
     let width = options.width;
