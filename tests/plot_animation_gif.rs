@@ -5,7 +5,9 @@ mod plot_support;
 use std::fs::File;
 
 use hopper::plot::PlotError;
-use hopper::plot::animation_gif::{END_HOLD_MS, GifOptions, write_animation_gif};
+use hopper::plot::animation_gif::{
+    END_HOLD_MS, GifOptions, write_animation_gif, write_animation_gifs_on_one_scale,
+};
 use plot_support::{back_flip, out_dir, vertical_hop};
 
 /// Decodes every frame and composes it onto the canvas (frames store only the rectangle
@@ -186,4 +188,48 @@ fn bad_options_are_named() {
         );
     }
     assert!(!path.exists());
+}
+
+#[test]
+fn gifs_on_one_scale_share_their_size_and_draw_each_motion_unchanged_otherwise() {
+    let (hop, flip) = (vertical_hop(), back_flip());
+    let dir = out_dir("gif_one_scale");
+    let opts = GifOptions::default();
+    let own = [
+        write_animation_gif(&hop, &dir.join("hop.gif"), &opts).unwrap(),
+        write_animation_gif(&flip, &dir.join("flip.gif"), &opts).unwrap(),
+    ];
+    assert_ne!(
+        own[0].height, own[1].height,
+        "the two scenes differ in shape"
+    );
+    let (hop_path, flip_path) = (dir.join("hop-joint.gif"), dir.join("flip-joint.gif"));
+    let joint = write_animation_gifs_on_one_scale(
+        &[(&hop, hop_path.as_path()), (&flip, flip_path.as_path())],
+        &opts,
+    )
+    .unwrap();
+    assert_eq!(joint.len(), 2);
+    assert_eq!(
+        (joint[0].width, joint[0].height),
+        (joint[1].width, joint[1].height)
+    );
+    for (j, o) in joint.iter().zip(&own) {
+        assert_eq!(j.frame_knots, o.frame_knots);
+        assert_eq!(j.frame_delays_ms, o.frame_delays_ms);
+        let (w, h, frames, _) = decode(&j.path);
+        assert_eq!((u32::from(w), u32::from(h)), (j.width, j.height));
+        assert_eq!(frames.len(), j.frame_knots.len());
+    }
+    // The shared view is neither scene's own.
+    assert!(joint.iter().zip(&own).any(|(j, o)| j.height != o.height));
+    // An invalid solution writes nothing.
+    let mut bad = hop.clone();
+    bad.x.pop();
+    let none = dir.join("none.gif");
+    assert!(matches!(
+        write_animation_gifs_on_one_scale(&[(&hop, none.as_path()), (&bad, none.as_path())], &opts),
+        Err(PlotError::Solution { .. })
+    ));
+    assert!(!none.exists());
 }

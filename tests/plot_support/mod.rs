@@ -273,3 +273,25 @@ pub fn inline_svgs(html: &str) -> Vec<&str> {
     }
     out
 }
+
+/// A synthetic plan of the physical task `task` that its continuous replay (PROBLEM.md §9)
+/// confirms: `plan` with its states replaced by those of the continuous replay of its
+/// controls (so that replaying it again reproduces it), marked Hermite–Simpson (collocation
+/// states at the midpoints of the knots, zero projections).
+pub fn replay_confirmed(plan: &SolutionFile, task: &str) -> SolutionFile {
+    let options = hopper::sim::ContinuousOptions::default();
+    let replay = hopper::replay::replay_file(plan, &options).unwrap();
+    let mut own = plan.clone();
+    own.task = task.into();
+    own.x = replay.replayed.x.clone();
+    own.u = replay.replayed.u.clone();
+    own.params.scheme = hopper::ocp::Scheme::HermiteSimpson;
+    own.x_mid = Some(
+        own.x
+            .windows(2)
+            .map(|w| std::array::from_fn(|i| 0.5 * (w[0][i] + w[1][i])))
+            .collect(),
+    );
+    own.nu = Some(vec![[0.0; 2]; own.u.len()]);
+    own
+}
