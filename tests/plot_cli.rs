@@ -64,18 +64,52 @@ const TASKS: [&str; 5] = [
     "back-flip",
 ];
 
+/// The physical tasks (PROBLEM.md §6), each with its paper counterpart.
+const PHYSICAL: [(&str, &str); 4] = [
+    ("vertical-hop-physical", "vertical-hop"),
+    ("forward-hop-physical", "forward-hop"),
+    ("back-flip-physical", "back-flip"),
+    ("front-flip-physical", "front-flip"),
+];
+
+/// Every task of the report: the paper's and the physical ones.
+fn all_tasks() -> Vec<&'static str> {
+    TASKS
+        .iter()
+        .copied()
+        .chain(PHYSICAL.iter().map(|p| p.0))
+        .collect()
+}
+
+/// The printed summary line of `task` (its first word is the task's name).
+fn summary_line<'a>(stdout: &'a str, task: &str) -> &'a str {
+    stdout
+        .lines()
+        .find(|l| l.split_whitespace().next() == Some(task) && l.contains(" status "))
+        .unwrap_or_else(|| panic!("no summary line for {task}: {stdout}"))
+}
+
+/// The summary-table row of `task` (the first table of the page).
+fn summary_row<'a>(html: &'a str, task: &str) -> &'a str {
+    let table = &html[..html.find("</table>").unwrap()];
+    let start = table
+        .find(&format!(">{task}</a></td>"))
+        .unwrap_or_else(|| panic!("no summary row for {task}"));
+    &table[start..start + table[start..].find("</tr>").unwrap()]
+}
+
 #[test]
-fn report_solves_all_five_tasks_and_says_where_the_page_is() {
+fn report_solves_all_tasks_replays_them_and_says_where_the_page_is() {
     let dir = out_dir("cli_report");
     let start = Instant::now();
     let out = hopper(&["report", "--out", path_arg(&dir)]);
     let elapsed = start.elapsed();
     let stdout = text(&out.stdout);
-    assert!(out.status.success(), "{stdout}\n{}", text(&out.stderr));
+    let stderr = text(&out.stderr);
     let index = dir.join("index.html");
     assert!(
         stdout.contains(&format!("report: {}", index.display())),
-        "{stdout}"
+        "{stdout}\n{stderr}"
     );
     assert!(stdout.contains("open file://"), "{stdout}");
     let html = std::fs::read_to_string(&index).unwrap();
@@ -93,9 +127,30 @@ fn report_solves_all_five_tasks_and_says_where_the_page_is() {
             assert!(dir.join(v).is_file(), "missing {v}");
         }
     }
+    // Exit status 0 exactly when every task converged; otherwise 1, naming those that did
+    // not (the native solver need not converge on every physical task).
+    let mut unconverged = Vec::new();
+    for task in all_tasks() {
+        let sol = SolutionFile::read(&dir.join(task).join("solution.json")).unwrap();
+        assert_eq!(sol.task, task);
+        if sol.solver.status != "converged" {
+            unconverged.push(task);
+        }
+    }
+    if unconverged.is_empty() {
+        assert!(out.status.success(), "{stdout}\n{stderr}");
+    } else {
+        assert_eq!(out.status.code(), Some(1), "{stdout}\n{stderr}");
+        assert!(
+            stderr.contains(&format!("not converged: {}", unconverged.join(", "))),
+            "{stderr}"
+        );
+    }
     for task in TASKS {
         let sub = dir.join(task);
-        assert!(html.contains(&format!("<h2 id=\"task-{task}\">{task}</h2>")));
+        // The dynamics task has its own section; the others sit in their motion's.
+        let heading = if task == "dynamics" { "h2" } else { "h3" };
+        assert!(html.contains(&format!("<{heading} id=\"task-{task}\">{task}</{heading}>")));
         let sol = SolutionFile::read(&sub.join("solution.json")).unwrap();
         assert_eq!(sol.task, task);
         assert_eq!(sol.solver.status, "converged", "{task}");
@@ -106,14 +161,12 @@ fn report_solves_all_five_tasks_and_says_where_the_page_is() {
             "{task}: the replay must use the solution's controls"
         );
         // The printed deviation is the one recomputed here from the two files.
-        let line = stdout
-            .lines()
-            .find(|l| l.starts_with(task) && l.contains(" status "))
-            .unwrap_or_else(|| panic!("no summary line for {task}: {stdout}"));
+        let line = summary_line(&stdout, task);
         let printed: f64 = line
             .split("replay deviation ")
             .nth(1)
-            .and_then(|v| v.trim().parse().ok())
+            .and_then(|v| v.split_whitespace().next())
+            .and_then(|v| v.parse().ok())
             .unwrap_or_else(|| panic!("no deviation in {line:?}"));
         let d = deviation(&sol, &replay);
         assert!(
@@ -131,6 +184,74 @@ fn report_solves_all_five_tasks_and_says_where_the_page_is() {
         assert!(frames > 10, "{task}: {frames} frames");
         assert_self_contained(&std::fs::read_to_string(sub.join("animation.html")).unwrap());
     }
+    // Every plan's continuous replay (PROBLEM.md §9): its files, and the verdict printed and
+    // shown is the one recomputed here from the solution file.
+    for task in all_tasks() {
+        let sub = dir.join(task);
+        let sol = SolutionFile::read(&sub.join("solution.json")).unwrap();
+        let report =
+            hopper::replay::replay_file(&sol, &hopper::sim::ContinuousOptions::default()).unwrap();
+        let replayed = SolutionFile::read(&sub.join("replay.json")).unwrap();
+        assert_eq!(replayed.solver.name, hopper::replay::REPLAY_SOLVER_NAME);
+        assert_eq!(replayed.modes, sol.modes);
+        decode_png(&sub.join("replay.png"));
+        let (gw, _, frames) = gif_frames(&sub.join("replay.gif"));
+        assert_eq!(gw, 420);
+        assert!(frames > 10, "{task}: {frames} replay frames");
+        let line = summary_line(&stdout, task);
+        let (verdict, class) = if report.confirmed {
+            ("continuous replay confirmed", "good\">confirmed")
+        } else {
+            ("continuous replay not confirmed", "bad\">not confirmed")
+        };
+        assert!(line.contains(verdict), "{task}: {line}");
+        assert!(summary_row(&html, task).contains(class), "{task}");
+        let printed: f64 = line
+            .split("(|Δθ| ")
+            .nth(1)
+            .and_then(|v| v.split_whitespace().next())
+            .and_then(|v| v.parse().ok())
+            .unwrap_or_else(|| panic!("no |Δθ| in {line:?}"));
+        let d = report.deviation.theta1.max(report.deviation.theta2);
+        assert!((printed - d).abs() <= 0.01 * d, "{task}: {printed} vs {d}");
+    }
+    // PROBLEM.md §9: the paper's flips do not hold up on the continuous leg.
+    for task in ["front-flip", "back-flip"] {
+        assert!(summary_line(&stdout, task).contains("continuous replay not confirmed"));
+    }
+    // The physical tasks: their own options and scheme, no simulator replay, each in one
+    // section with its paper counterpart; a converged one is confirmed (§9).
+    for (task, paper) in PHYSICAL {
+        let sub = dir.join(task);
+        let sol = SolutionFile::read(&sub.join("solution.json")).unwrap();
+        assert_eq!(sol.params.scheme, hopper::ocp::Scheme::HermiteSimpson);
+        assert_eq!(sol.params.actuation, "knee");
+        assert_eq!(sol.options, hopper::ocp::TaskOptions::physical());
+        assert!(!sub.join("simulation.json").exists());
+        let line = summary_line(&stdout, task);
+        assert!(
+            line.contains("no simulator replay (hermite-simpson)"),
+            "{line}"
+        );
+        if sol.solver.status == "converged" {
+            assert!(line.contains("continuous replay confirmed"), "{line}");
+        } else {
+            assert!(summary_row(&html, task).contains("<td class=\"bad\">"));
+        }
+        let motion = &html[html
+            .find(&format!("<section class=\"motion\" id=\"motion-{paper}\">"))
+            .unwrap_or_else(|| panic!("no section for {paper}"))..];
+        let motion = &motion[..motion.find("</section>").unwrap()];
+        for t in [paper, task] {
+            assert!(motion.contains(&format!("<h3 id=\"task-{t}\">{t}</h3>")));
+            for gif in ["animation.gif", "replay.gif"] {
+                assert!(
+                    motion.contains(&format!("<img src=\"{t}/{gif}\"")),
+                    "{t}/{gif}"
+                );
+            }
+        }
+    }
     eprintln!(
         "hopper report: {:.2} s in this profile",
         elapsed.as_secs_f64()
@@ -140,21 +261,68 @@ fn report_solves_all_five_tasks_and_says_where_the_page_is() {
 #[test]
 fn a_report_whose_tasks_do_not_converge_exits_1_and_is_written_all_the_same() {
     let dir = out_dir("cli_report_unconverged");
-    let out = hopper(&["report", "--out", path_arg(&dir), "--max-iter", "2"]);
+    // A physical-leg flag goes to every task, on top of the physical tasks' own options.
+    let out = hopper(&[
+        "report",
+        "--out",
+        path_arg(&dir),
+        "--max-iter",
+        "2",
+        "--knee-range",
+        "0,3",
+    ]);
     assert_eq!(out.status.code(), Some(1), "{}", text(&out.stderr));
     let stderr = text(&out.stderr);
     assert!(stderr.contains("not converged: dynamics"), "{stderr}");
     let html = std::fs::read_to_string(dir.join("index.html")).unwrap();
+    let tasks = all_tasks();
     assert_eq!(
         html.matches("<td class=\"bad\">max_iterations</td>")
             .count(),
-        2 * TASKS.len(),
+        2 * tasks.len(),
         "summary row and section of every task"
     );
     assert!(html.contains("The solver stopped without converging (max_iterations)"));
-    for task in TASKS {
+    assert!(
+        html.contains("--knee-range 0,3 --max-iter 2"),
+        "no command line"
+    );
+    for task in &tasks {
         let sol = SolutionFile::read(&dir.join(task).join("solution.json")).unwrap();
         assert_eq!(sol.solver.status, "max_iterations");
+        assert_eq!(sol.options.knee_range, Some([0.0, 3.0]), "{task}");
+    }
+    for (task, _) in PHYSICAL {
+        let sol = SolutionFile::read(&dir.join(task).join("solution.json")).unwrap();
+        let want = hopper::ocp::TaskOptions {
+            knee_range: Some([0.0, 3.0]),
+            ..hopper::ocp::TaskOptions::physical()
+        };
+        assert_eq!(sol.options, want, "{task}");
+        assert_eq!(sol.params.actuation, "knee");
+        assert_eq!(sol.params.scheme, hopper::ocp::Scheme::HermiteSimpson);
+    }
+    let sol = SolutionFile::read(&dir.join("back-flip/solution.json")).unwrap();
+    assert_eq!(sol.params.actuation, "seed");
+    assert!(!sol.options.unilateral && sol.options.friction.is_none());
+}
+
+#[test]
+fn report_help_names_the_physical_tasks_and_keeps_its_options() {
+    let out = hopper(&["report", "--help"]);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let help = text(&out.stdout);
+    for needle in [
+        "physical",
+        "continuous",
+        "--out",
+        "--solver",
+        "--max-iter",
+        "--unilateral",
+        "--friction",
+        "--scheme",
+    ] {
+        assert!(help.contains(needle), "no {needle:?} in\n{help}");
     }
 }
 

@@ -67,11 +67,15 @@ pub enum Command {
     /// animation.html (a self-contained player: play/pause, time slider, speed, the figure
     /// with a time cursor; `?t=SECONDS` in the URL shows that instant).
     Animate(animate::AnimateArgs),
-    /// Solve all five tasks, replay them through the simulator, write an HTML report.
+    /// Solve the five paper tasks and the four physical ones, replay them, write an HTML
+    /// report.
     ///
-    /// Writes DIR/index.html and, per task, DIR/TASK/ with solution.json, simulation.json,
-    /// the figures and the animations; prints where the report is. Exit status 1 if a task
-    /// did not converge (the report is written all the same), 2 on an error.
+    /// Every plan is replayed through the continuous hybrid leg (PROBLEM.md §9: confirmed or
+    /// not confirmed), the implicit-Euler plans also through the simulator; each physical
+    /// task is shown beside the paper task of the same motion. Writes DIR/index.html and,
+    /// per task, DIR/TASK/ with solution.json, replay.json, simulation.json (implicit Euler
+    /// only), the figures and the animations; prints where the report is. Exit status 1 if
+    /// a task did not converge (the report is written all the same), 2 on an error.
     Report(report::ReportArgs),
 }
 
