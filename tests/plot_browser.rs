@@ -279,6 +279,97 @@ fn report_initialises_every_player_without_console_errors() {
     }
 }
 
+/// The `<figure>` elements of the `i`-th animation row of a dumped page, as the browser
+/// parsed them: the `src` of each image (or `None` for a placeholder).
+fn gif_row(dom: &str, i: usize) -> Vec<Option<String>> {
+    let start = dom
+        .match_indices("<div class=\"gif-row\">")
+        .nth(i)
+        .expect("no animation row")
+        .0;
+    let row = &dom[start..start + dom[start..].find("<table").expect("no table after the row")];
+    row.split("<figure>")
+        .skip(1)
+        .map(|fig| {
+            fig.split("<img src=\"")
+                .nth(1)
+                .and_then(|r| r.split('"').next())
+                .map(str::to_string)
+        })
+        .collect()
+}
+
+#[test]
+fn a_report_with_a_paper_task_beside_its_physical_one_renders_every_player_and_row() {
+    let Some(browser) = browser_or_skip() else {
+        return;
+    };
+    let dir = out_dir("browser_report_pairs");
+    let options = hopper::sim::ContinuousOptions::default();
+    let (hop, flip) = (vertical_hop(), back_flip());
+    let physical = plot_support::replay_confirmed(&flip, "back-flip-physical");
+    let replay = |sol: &hopper::io::SolutionFile| {
+        Some(Ok(hopper::replay::replay_file(sol, &options).unwrap()))
+    };
+    let entries = vec![
+        ReportEntry {
+            solution: hop.clone(),
+            replay: None,
+            replay_deviation: None,
+            continuous: Some(Err("no replay <here>".into())),
+            notes: Vec::new(),
+        },
+        ReportEntry {
+            solution: physical.clone(),
+            replay: None,
+            replay_deviation: None,
+            continuous: replay(&physical),
+            notes: Vec::new(),
+        },
+        ReportEntry {
+            solution: flip.clone(),
+            replay: Some(flip.clone()),
+            replay_deviation: Some(0.0),
+            continuous: replay(&flip),
+            notes: Vec::new(),
+        },
+    ];
+    let index = write_report(&dir, &entries, "").unwrap();
+    let (dom, console) = dump(&browser, &index, 0.2, &dir.join("chromium"));
+    assert!(console.is_empty(), "console output: {console:#?}");
+    assert_eq!(dom.matches("data-ready=\"1\"").count(), 3);
+    assert_eq!(dom.matches("data-knot=\"20\"").count(), 3);
+    // Page order: the hop, then the flips' section with the paper's plan first.
+    for (i, sol) in [&hop, &flip, &physical].into_iter().enumerate() {
+        let (l1, l2, com) = drawn_leg(&dom, i);
+        let [foot, knee, hip, c] = leg(sol, 20);
+        let want = [
+            foot[0], foot[1], knee[0], knee[1], hip[0], hip[1], c[0], c[1],
+        ];
+        let got = [l1[0], l1[1], l1[2], l1[3], l2[2], l2[3], com[0], com[1]];
+        for (g, w) in got.iter().zip(&want) {
+            assert!(close(*g, *w), "player {i}: drawn {got:?}, want {want:?}");
+        }
+    }
+    // The row of animations survived the browser's parser: four figures, four images.
+    assert_eq!(dom.matches("<div class=\"gif-row\">").count(), 1);
+    let row = gif_row(&dom, 0);
+    let want: Vec<Option<String>> = [
+        "back-flip/animation.gif",
+        "back-flip/replay.gif",
+        "back-flip-physical/animation.gif",
+        "back-flip-physical/replay.gif",
+    ]
+    .iter()
+    .map(|s| Some(s.to_string()))
+    .collect();
+    assert_eq!(row, want);
+    for gif in want.iter().flatten() {
+        assert!(dir.join(gif).is_file(), "{gif}");
+    }
+    assert!(dom.contains("could not be carried out: no replay &lt;here&gt;"));
+}
+
 #[test]
 fn the_report_of_the_command_plays_every_real_solution() {
     let Some(browser) = browser_or_skip() else {
@@ -290,19 +381,33 @@ fn the_report_of_the_command_plays_every_real_solution() {
         .arg(&dir)
         .output()
         .expect("cannot run hopper");
-    assert!(
-        out.status.success(),
-        "hopper report failed: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    // Exit status 1 says that a solve did not converge (the report is written all the
+    // same), and only that.
+    // In the page's order: the dynamics task, then each paper task and its physical
+    // counterpart (the solves need not all converge: the page shows every plan).
     let tasks = [
         "dynamics",
         "vertical-hop",
+        "vertical-hop-physical",
         "forward-hop",
+        "forward-hop-physical",
         "front-flip",
+        "front-flip-physical",
         "back-flip",
+        "back-flip-physical",
     ];
-    // t = 0.49 s: knot 49, the last flight knot of the hops (foot below the ground).
+    let all_converged = tasks.iter().all(|t| {
+        hopper::io::SolutionFile::read(&dir.join(t).join("solution.json"))
+            .is_ok_and(|s| s.solver.status == "converged")
+    });
+    assert_eq!(
+        out.status.code(),
+        Some(if all_converged { 0 } else { 1 }),
+        "hopper report failed: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    // t = 0.49 s: knot 49, the last flight knot of the paper's hops (foot below the ground);
+    // every task has more knots.
     let (dom, console) = dump(
         &browser,
         &dir.join("index.html"),
@@ -312,6 +417,19 @@ fn the_report_of_the_command_plays_every_real_solution() {
     assert!(console.is_empty(), "console output: {console:#?}");
     assert_eq!(dom.matches("data-ready=\"1\"").count(), tasks.len());
     assert_eq!(dom.matches("data-knot=\"49\"").count(), tasks.len());
+    // Four motions, each with its row of four animations, every one of them written.
+    assert_eq!(dom.matches("<div class=\"gif-row\">").count(), 4);
+    for (i, pair) in tasks[1..].chunks(2).enumerate() {
+        let want: Vec<Option<String>> = pair
+            .iter()
+            .flat_map(|t| [format!("{t}/animation.gif"), format!("{t}/replay.gif")])
+            .map(Some)
+            .collect();
+        assert_eq!(gif_row(&dom, i), want);
+        for gif in want.iter().flatten() {
+            assert!(dir.join(gif).is_file(), "{gif}");
+        }
+    }
     for (i, task) in tasks.iter().enumerate() {
         let sol = hopper::io::SolutionFile::read(&dir.join(task).join("solution.json")).unwrap();
         let (l1, l2, com) = drawn_leg(&dom, i);
