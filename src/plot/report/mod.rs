@@ -6,9 +6,9 @@
 //! by relative paths, with the solution files themselves; nothing on the network.
 //! ([`crate::report`] is the job that solves and replays the tasks and calls this.)
 //!
-//! - [`facts`]: the cells of the summary table and of each section's facts, and their
+//! - `facts`: the cells of the summary table and of each section's facts, and their
 //!   shading.
-//! - [`sections`]: one task's section, and the section of a motion that pairs a paper task
+//! - `sections`: one task's section, and the section of a motion that pairs a paper task
 //!   with its physical counterpart.
 
 mod facts;
