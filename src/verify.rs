@@ -1,6 +1,7 @@
 //! Independent re-evaluation of a solution file (`hopper verify`): the residuals of every
-//! condition of PROBLEM.md §2/§4 in their §2 form, the cost recomputed from x and u against
-//! the file's claim, and the replay of its controls through the simulator (§3).
+//! condition of PROBLEM.md §2/§4 (§9 for a Hermite–Simpson file) in their own form, the cost
+//! recomputed from x and u against the file's claim, and, for an implicit-Euler file, the
+//! replay of its controls through the simulator (§3).
 
 use crate::io::{SolutionFile, task_of, trajectory_of};
 use crate::ocp::cost::trajectory_cost;
@@ -37,8 +38,10 @@ pub struct VerifyReport {
     pub cost: f64,
     /// The cost the file claims, if any.
     pub claimed_cost: Option<f64>,
-    /// Largest |x_replay − x| over all knots and components, or the simulator's error.
-    pub replay_deviation: Result<f64, String>,
+    /// Largest |x_replay − x| over all knots and components, or the simulator's error;
+    /// `None` for a Hermite–Simpson file, which the implicit-Euler simulator cannot replay
+    /// (its check is the continuous replay, `hopper replay`).
+    pub replay_deviation: Option<Result<f64, String>>,
     /// The tolerances used.
     pub tolerances: VerifyTolerances,
 }
@@ -61,8 +64,10 @@ impl VerifyReport {
             .collect();
         let c = self.cost_error();
         checks.push(("cost (relative)", c, t.cost_relative, c <= t.cost_relative));
-        let r = self.replay_deviation.clone().unwrap_or(f64::INFINITY);
-        checks.push(("simulator replay", r, t.replay, r <= t.replay));
+        if let Some(replay) = &self.replay_deviation {
+            let r = replay.clone().unwrap_or(f64::INFINITY);
+            checks.push(("simulator replay", r, t.replay, r <= t.replay));
+        }
         checks
     }
 
@@ -81,16 +86,17 @@ pub fn verify(
     let traj = trajectory_of(file);
     let residuals = residuals::evaluate(&task, &traj);
     let cost = trajectory_cost(&task, &traj.x, &traj.u);
-    let replay_deviation = match replay(file) {
-        Ok(sim) => Ok(sim
-            .rollout
-            .x
-            .iter()
-            .zip(&traj.x)
-            .map(|(a, b)| (a - b).amax())
-            .fold(0.0, f64::max)),
-        Err(e) => Err(e.to_string()),
-    };
+    let replay_deviation =
+        (task.scheme == crate::ocp::Scheme::ImplicitEuler).then(|| match replay(file) {
+            Ok(sim) => Ok(sim
+                .rollout
+                .x
+                .iter()
+                .zip(&traj.x)
+                .map(|(a, b)| (a - b).amax())
+                .fold(0.0, f64::max)),
+            Err(e) => Err(e.to_string()),
+        });
     Ok(VerifyReport {
         residuals,
         cost,

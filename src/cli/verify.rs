@@ -13,7 +13,8 @@ pub struct VerifyArgs {
     /// The solution file (hopper-solution/1 JSON).
     pub file: PathBuf,
     /// Largest accepted residual of any condition (dynamics in the form
-    /// x_k + h f(x_{k+1}, u_k, λ_k) − x_{k+1}, contact, initial state, goal, options).
+    /// x_k + h f(x_{k+1}, u_k, λ_k) − x_{k+1}, or the Hermite–Simpson defects; contact,
+    /// initial state, goal, options).
     #[arg(long, default_value_t = VerifyTolerances::default().residual)]
     pub residual_tol: f64,
     /// Largest accepted relative difference of the claimed and the recomputed cost.
@@ -44,8 +45,13 @@ pub fn run(args: &VerifyArgs) -> anyhow::Result<ExitCode> {
         let verdict = if ok { "ok" } else { "FAIL" };
         println!("  {name:<18} {value:>10.3e}  (tol {tol:.0e})  {verdict}");
     }
-    if let Err(e) = &report.replay_deviation {
-        println!("  replay failed: {e}");
+    match &report.replay_deviation {
+        Some(Err(e)) => println!("  replay failed: {e}"),
+        None => println!(
+            "  simulator replay   not applicable ({} is not implicit Euler; `hopper replay` checks it)",
+            file.params.scheme.name()
+        ),
+        Some(Ok(_)) => {}
     }
     println!(
         "  cost recomputed {:.10} vs claimed {}",
