@@ -166,6 +166,29 @@ fn derivatives_of_the_physical_leg_match_finite_differences() {
     random_points(&nlp, 4);
 }
 
+/// The Hermite–Simpson transcription (PROBLEM.md §9) on a short hop with a landing: the
+/// collocation and acceleration rows, the flown landing's impact, the velocity projection
+/// with ν, and (with unilateral contact and friction) the pinned-foot forces under the cone.
+#[test]
+fn hermite_simpson_derivatives_match_finite_differences() {
+    for physical in [false, true] {
+        let mut task = short_hop(physical, physical).task().clone();
+        task.scheme = hopper::ocp::Scheme::HermiteSimpson;
+        task.actuation = hopper::model::Actuation::Knee;
+        if physical {
+            task.options.friction = Some(0.8);
+            task.options.torque_limit = Some([50.0, 40.0]);
+        }
+        let nlp = HopperNlp::new(task).unwrap();
+        let names: Vec<&str> = nlp.constraint_blocks().iter().map(|b| b.0).collect();
+        for family in ["accelerations", "collocation", "end_velocity"] {
+            assert!(names.contains(&family), "{names:?}");
+        }
+        assert_eq!(names.contains(&"pinned_force"), physical, "{names:?}");
+        random_points(&nlp, 4);
+    }
+}
+
 #[test]
 fn dynamics_task_derivatives_match_finite_differences() {
     let mut task = tasks::builtin("dynamics").unwrap();
