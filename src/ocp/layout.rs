@@ -4,7 +4,7 @@
 //! step's variables are contiguous and the KKT matrix is banded in this order. `e_k` are a
 //! transcription's extra variables of step k (none for implicit Euler; the collocation
 //! state, accelerations and velocity correction of Hermite–Simpson, see
-//! [`crate::ocp::hermite_simpson`]).
+//! `ocp::constraints::hermite_simpson`).
 
 use crate::model::{Control, Force, State};
 
