@@ -215,22 +215,8 @@ pub fn pinned_dynamics(
     // J̇_f q̇ = [−a s1 θ̇1², a c1 θ̇1²]
     let w = v[2] * v[2];
     let jdot_v = Vector2::new(-k.a * t.s1 * w, k.a * t.c1 * w);
-    let mut kkt = nalgebra::Matrix6::<f64>::zeros();
-    kkt.fixed_view_mut::<4, 4>(0, 0).copy_from(&m);
-    kkt.fixed_view_mut::<4, 2>(0, 4)
-        .copy_from(&(-jf.transpose()));
-    kkt.fixed_view_mut::<2, 4>(4, 0).copy_from(&jf);
     let rhs_q = actuation.input_matrix() * u - bias(&k, &t, v[2], v[3]);
-    let rhs_f = -jdot_v - foot_accel;
-    let rhs = nalgebra::Vector6::new(rhs_q[0], rhs_q[1], rhs_q[2], rhs_q[3], rhs_f[0], rhs_f[1]);
-    let sol = kkt.lu().solve(&rhs)?;
-    if sol.iter().any(|s| !s.is_finite()) {
-        return None;
-    }
-    Some((
-        Vector4::new(sol[0], sol[1], sol[2], sol[3]),
-        Force::new(sol[4], sol[5]),
-    ))
+    solve_pinned(&m, &jf, &rhs_q, &(-jdot_v - foot_accel))
 }
 
 /// The velocity after a plastic impact of the foot (PROBLEM.md §9):
@@ -242,13 +228,23 @@ pub fn impact(params: &Params, x: &State) -> Option<(Vector4<f64>, Force)> {
     let m = mass_matrix(&k, &t);
     let (q, v) = split_state(x);
     let jf = kinematics::foot_jacobian(params, &q);
+    solve_pinned(&m, &jf, &(m * v), &Vector2::zeros())
+}
+
+/// Solves the saddle system of a pinned foot, `[M −J_fᵀ; J_f 0][s; λ] = [top; bottom]`,
+/// returning `(s, λ)`, or `None` if it is singular or the solution is not finite.
+fn solve_pinned(
+    m: &Matrix4<f64>,
+    jf: &nalgebra::Matrix2x4<f64>,
+    top: &Vector4<f64>,
+    bottom: &Vector2<f64>,
+) -> Option<(Vector4<f64>, Force)> {
     let mut kkt = nalgebra::Matrix6::<f64>::zeros();
-    kkt.fixed_view_mut::<4, 4>(0, 0).copy_from(&m);
+    kkt.fixed_view_mut::<4, 4>(0, 0).copy_from(m);
     kkt.fixed_view_mut::<4, 2>(0, 4)
         .copy_from(&(-jf.transpose()));
-    kkt.fixed_view_mut::<2, 4>(4, 0).copy_from(&jf);
-    let mv = m * v;
-    let rhs = nalgebra::Vector6::new(mv[0], mv[1], mv[2], mv[3], 0.0, 0.0);
+    kkt.fixed_view_mut::<2, 4>(4, 0).copy_from(jf);
+    let rhs = nalgebra::Vector6::new(top[0], top[1], top[2], top[3], bottom[0], bottom[1]);
     let sol = kkt.lu().solve(&rhs)?;
     if sol.iter().any(|s| !s.is_finite()) {
         return None;

@@ -222,16 +222,16 @@ impl HermiteSimpson<'_> {
                     lambda: impulse,
                 },
             ));
-            blocks.push(Block::Foot {
-                model: foot,
-                images: [
+            blocks.push(Block::model(
+                foot,
+                vec![
                     vec![(next.q[2], 1.0)],
                     Vec::new(),
                     vec![(next.v[0], 1.0)],
                     vec![(next.v[1], 1.0)],
                     vec![(next.v[2], 1.0)],
                 ],
-            });
+            ));
         }
         Box::new(PointFamily {
             name: "end_velocity",
@@ -263,7 +263,7 @@ impl HermiteSimpson<'_> {
                     images[pinned_col::U + i] = vec![(l.u(k) + i, 1.0)];
                     images[pinned_col::LAMBDA + i] = vec![(base + var::PINNED_FORCE + i, 1.0)];
                 }
-                blocks.push(Block::pinned(model, images));
+                blocks.push(Block::model(model, images.to_vec()));
             }
         }
         Box::new(PointFamily {

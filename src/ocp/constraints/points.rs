@@ -1,10 +1,10 @@
 //! Constraint rows built from small residual blocks evaluated at "points": each block is a
-//! model residual (the inverse dynamics, the foot's velocity or acceleration) or a linear
-//! combination, whose local variables are linear images of the decision vector
-//! (`local_i = Σ c · w[g]`). The block's exact local Jacobian and Hessian map to global
-//! entries through those images, so one piece of code serves every point of a
-//! transcription (Hermite–Simpson's knot, collocation and end points, its velocity jumps
-//! and its pinned-foot contact forces).
+//! model residual with exact derivatives ([`LocalModel`]: the inverse dynamics or a
+//! velocity jump, the pinned-foot dynamics, the foot's velocity) or a linear combination,
+//! whose local variables are linear images of the decision vector (`local_i = Σ c · w[g]`).
+//! The block's local Jacobian and Hessian map to global entries through those images, so
+//! one piece of code serves every point of a transcription (Hermite–Simpson's knot,
+//! collocation and end points, its velocity jumps and its pinned-foot contact forces).
 
 use nalgebra::{SMatrix, Vector2, Vector4};
 
@@ -16,42 +16,43 @@ use crate::ocp::constraints::ConstraintFamily;
 use crate::ocp::layout::lower;
 use crate::solver::SparsityPattern;
 
-/// The global image of one local variable: `Σ coefficient · w[index]` (empty: zero).
-pub(crate) type Image = Vec<(usize, f64)>;
+/// The most local variables of any model.
+const MAX_VARS: usize = POINT_VARS;
+/// The most rows of any model.
+const MAX_ROWS: usize = 4;
 
-/// A residual block.
-pub(crate) enum Block {
-    /// `M a + C − B u − J_fᵀ λ` or `M a − J_fᵀ λ` (4 rows) over the 16 local variables of
-    /// [`col`].
-    InverseDynamics {
-        model: InverseDynamics,
-        images: Box<[Image; POINT_VARS]>,
-        /// The model's Jacobian pattern, computed once.
-        pattern: Vec<(usize, usize)>,
-    },
-    /// The pinned-foot dynamics (4 rows) over the 14 local variables of
-    /// [`pinned_col`](crate::model::inverse_dynamics::pinned_col).
-    Pinned {
-        model: PinnedInverseDynamics,
-        images: Box<[Image; PINNED_VARS]>,
-        /// The model's Jacobian and Hessian patterns, computed once.
-        pattern: Vec<(usize, usize)>,
-        hessian_pattern: Vec<(usize, usize)>,
-    },
-    /// `J_f s (+ J̇_f q̇)` (2 rows) over the 5 local variables of [`foot_col`].
-    Foot { model: FootRate, images: [Image; 5] },
-    /// Linear rows: `(local row, global column, coefficient)` entries (no constant).
-    Linear {
-        rows: usize,
-        entries: Vec<(usize, usize, f64)>,
-    },
+/// A dense local Jacobian (row-major, rows × vars used).
+type LocalJacobian = [[f64; MAX_VARS]; MAX_ROWS];
+/// A dense local Hessian (vars × vars used, symmetric).
+type LocalHessian = [[f64; MAX_VARS]; MAX_VARS];
+
+/// A residual of a few local variables with exact first and second derivatives.
+pub(crate) trait LocalModel: Send + Sync {
+    /// Number of rows (≤ 4).
+    fn rows(&self) -> usize;
+    /// Number of local variables (≤ 16).
+    fn vars(&self) -> usize;
+    /// The residual at `z` into `out` (`rows()` entries).
+    fn residual(&self, z: &[f64], out: &mut [f64]);
+    /// The Jacobian at `z`.
+    fn jacobian(&self, z: &[f64], out: &mut LocalJacobian);
+    /// The Hessian of `yᵀ r` at `z`.
+    fn hessian(&self, z: &[f64], y: &[f64], out: &mut LocalHessian);
+    /// The Jacobian entries that may be nonzero.
+    fn jacobian_pattern(&self) -> Vec<(usize, usize)>;
+    /// The lower-triangle Hessian entries that may be nonzero.
+    fn hessian_pattern(&self) -> Vec<(usize, usize)>;
 }
 
-fn gather<const L: usize>(images: &[Image; L], w: &[f64]) -> [f64; L] {
-    std::array::from_fn(|i| images[i].iter().map(|&(g, c)| c * w[g]).sum())
+fn copy_into<const R: usize, const C: usize>(m: &SMatrix<f64, R, C>, out: &mut [[f64; MAX_VARS]]) {
+    for i in 0..R {
+        for j in 0..C {
+            out[i][j] = m[(i, j)];
+        }
+    }
 }
 
-fn id_point(v: &[f64; POINT_VARS]) -> Point {
+fn id_point(v: &[f64]) -> Point {
     Point {
         q: Vector4::new(v[0], v[1], v[2], v[3]),
         v: Vector4::new(v[4], v[5], v[6], v[7]),
@@ -61,7 +62,61 @@ fn id_point(v: &[f64; POINT_VARS]) -> Point {
     }
 }
 
-fn foot_args(v: &[f64; 5]) -> (f64, f64, [f64; 3]) {
+fn array<const N: usize>(z: &[f64]) -> [f64; N] {
+    std::array::from_fn(|i| z[i])
+}
+
+impl LocalModel for InverseDynamics {
+    fn rows(&self) -> usize {
+        4
+    }
+    fn vars(&self) -> usize {
+        POINT_VARS
+    }
+    fn residual(&self, z: &[f64], out: &mut [f64]) {
+        out.copy_from_slice(InverseDynamics::residual(self, &id_point(z)).as_slice());
+    }
+    fn jacobian(&self, z: &[f64], out: &mut LocalJacobian) {
+        copy_into(&InverseDynamics::jacobian(self, &id_point(z)), out);
+    }
+    fn hessian(&self, z: &[f64], y: &[f64], out: &mut LocalHessian) {
+        let y = Vector4::new(y[0], y[1], y[2], y[3]);
+        copy_into(&self.weighted_hessian(&id_point(z), &y), out);
+    }
+    fn jacobian_pattern(&self) -> Vec<(usize, usize)> {
+        InverseDynamics::jacobian_pattern(self)
+    }
+    fn hessian_pattern(&self) -> Vec<(usize, usize)> {
+        InverseDynamics::hessian_pattern(self).to_vec()
+    }
+}
+
+impl LocalModel for PinnedInverseDynamics {
+    fn rows(&self) -> usize {
+        4
+    }
+    fn vars(&self) -> usize {
+        PINNED_VARS
+    }
+    fn residual(&self, z: &[f64], out: &mut [f64]) {
+        out.copy_from_slice(PinnedInverseDynamics::residual(self, &array(z)).as_slice());
+    }
+    fn jacobian(&self, z: &[f64], out: &mut LocalJacobian) {
+        copy_into(&PinnedInverseDynamics::jacobian(self, &array(z)), out);
+    }
+    fn hessian(&self, z: &[f64], y: &[f64], out: &mut LocalHessian) {
+        let y = Vector4::new(y[0], y[1], y[2], y[3]);
+        copy_into(&self.weighted_hessian(&array(z), &y), out);
+    }
+    fn jacobian_pattern(&self) -> Vec<(usize, usize)> {
+        PinnedInverseDynamics::jacobian_pattern(self)
+    }
+    fn hessian_pattern(&self) -> Vec<(usize, usize)> {
+        PinnedInverseDynamics::hessian_pattern(self)
+    }
+}
+
+fn foot_args(v: &[f64]) -> (f64, f64, [f64; 3]) {
     (
         v[foot_col::THETA1],
         v[foot_col::OMEGA1],
@@ -69,47 +124,91 @@ fn foot_args(v: &[f64; 5]) -> (f64, f64, [f64; 3]) {
     )
 }
 
+impl LocalModel for FootRate {
+    fn rows(&self) -> usize {
+        2
+    }
+    fn vars(&self) -> usize {
+        5
+    }
+    fn residual(&self, z: &[f64], out: &mut [f64]) {
+        let (t, o, s) = foot_args(z);
+        out.copy_from_slice(FootRate::residual(self, t, o, s).as_slice());
+    }
+    fn jacobian(&self, z: &[f64], out: &mut LocalJacobian) {
+        let (t, o, s) = foot_args(z);
+        copy_into(&FootRate::jacobian(self, t, o, s), out);
+    }
+    fn hessian(&self, z: &[f64], y: &[f64], out: &mut LocalHessian) {
+        let (t, o, s) = foot_args(z);
+        copy_into(
+            &self.weighted_hessian(t, o, s, &Vector2::new(y[0], y[1])),
+            out,
+        );
+    }
+    fn jacobian_pattern(&self) -> Vec<(usize, usize)> {
+        let cols: &[usize] = if self.acceleration {
+            &[0, 1, 2, 3, 4]
+        } else {
+            &[0, 2, 3, 4]
+        };
+        (0..2)
+            .flat_map(|r| cols.iter().map(move |&c| (r, c)))
+            .collect()
+    }
+    fn hessian_pattern(&self) -> Vec<(usize, usize)> {
+        FootRate::hessian_pattern(self).to_vec()
+    }
+}
+
+/// The global image of one local variable: `Σ coefficient · w[index]` (empty: zero).
+pub(crate) type Image = Vec<(usize, f64)>;
+
+/// A residual block.
+pub(crate) enum Block {
+    /// A [`LocalModel`] over images of the decision vector.
+    Model {
+        model: Box<dyn LocalModel>,
+        images: Vec<Image>,
+        /// The model's Jacobian and Hessian patterns, computed once.
+        jacobian_pattern: Vec<(usize, usize)>,
+        hessian_pattern: Vec<(usize, usize)>,
+    },
+    /// Linear rows: `(local row, global column, coefficient)` entries (no constant).
+    Linear {
+        rows: usize,
+        entries: Vec<(usize, usize, f64)>,
+    },
+}
+
 impl Block {
-    /// An inverse-dynamics block of `model` over the local-variable images `images`.
-    pub(crate) fn inverse_dynamics(model: InverseDynamics, images: IdImages) -> Self {
-        Block::InverseDynamics {
-            pattern: model.jacobian_pattern(),
-            images: images.into_images(),
-            model,
+    /// A block of `model` whose local variable `i` is `images[i]`.
+    pub(crate) fn model(model: impl LocalModel + 'static, images: Vec<Image>) -> Self {
+        debug_assert_eq!(images.len(), model.vars());
+        Block::Model {
+            jacobian_pattern: model.jacobian_pattern(),
+            hessian_pattern: model.hessian_pattern(),
+            model: Box::new(model),
+            images,
         }
     }
 
-    /// A pinned-foot block of `model` over the local-variable images `images`.
-    pub(crate) fn pinned(model: PinnedInverseDynamics, images: [Image; PINNED_VARS]) -> Self {
-        Block::Pinned {
-            pattern: model.jacobian_pattern(),
-            hessian_pattern: model.hessian_pattern(),
-            images: Box::new(images),
-            model,
-        }
+    /// An inverse-dynamics block of `model` over the images `images`.
+    pub(crate) fn inverse_dynamics(model: InverseDynamics, images: IdImages) -> Self {
+        Self::model(model, images.into_images())
     }
 
     fn rows(&self) -> usize {
         match self {
-            Block::InverseDynamics { .. } | Block::Pinned { .. } => 4,
-            Block::Foot { .. } => 2,
+            Block::Model { model, .. } => model.rows(),
             Block::Linear { rows, .. } => *rows,
         }
     }
 
     fn values(&self, w: &[f64], out: &mut [f64]) {
         match self {
-            Block::InverseDynamics { model, images, .. } => {
-                let r = model.residual(&id_point(&gather(images, w)));
-                out.copy_from_slice(r.as_slice());
-            }
-            Block::Pinned { model, images, .. } => {
-                let r = model.residual(&gather(images, w));
-                out.copy_from_slice(r.as_slice());
-            }
-            Block::Foot { model, images } => {
-                let (t, o, s) = foot_args(&gather(images, w));
-                out.copy_from_slice(model.residual(t, o, s).as_slice());
+            Block::Model { model, images, .. } => {
+                model.residual(&gather(images, w), out);
             }
             Block::Linear { entries, .. } => {
                 out.fill(0.0);
@@ -120,183 +219,110 @@ impl Block {
         }
     }
 
-    /// Local Jacobian entries `(row, local col)` and the images of the columns.
-    fn for_jacobian_pattern(&self, mut visit: impl FnMut(usize, &Image)) {
-        match self {
-            Block::InverseDynamics {
-                images, pattern, ..
-            } => {
-                for &(r, c) in pattern {
-                    visit(r, &images[c]);
-                }
-            }
-            Block::Pinned {
-                images, pattern, ..
-            } => {
-                for &(r, c) in pattern {
-                    visit(r, &images[c]);
-                }
-            }
-            Block::Foot { images, model } => {
-                let cols: &[usize] = if model.acceleration {
-                    &[0, 1, 2, 3, 4]
-                } else {
-                    &[0, 2, 3, 4]
-                };
-                for r in 0..2 {
-                    for &c in cols {
-                        visit(r, &images[c]);
-                    }
-                }
-            }
-            Block::Linear { .. } => {}
-        }
-    }
-
     fn jacobian_structure(&self, row0: usize, pattern: &mut SparsityPattern) {
-        if let Block::Linear { entries, .. } = self {
-            for &(r, g, _) in entries {
-                pattern.push(row0 + r, g);
-            }
-            return;
-        }
-        self.for_jacobian_pattern(|r, image| {
-            for &(g, _) in image {
-                pattern.push(row0 + r, g);
-            }
-        });
-    }
-
-    /// Fills the Jacobian values in the order of [`jacobian_structure`](Self::jacobian_structure),
-    /// returning how many were written.
-    fn jacobian_values(&self, w: &[f64], out: &mut [f64]) -> usize {
-        let mut e = 0;
-        let mut write = |value: f64| {
-            out[e] = value;
-            e += 1;
-        };
         match self {
-            Block::InverseDynamics {
-                model,
+            Block::Model {
                 images,
-                pattern,
-            } => {
-                let jac = model.jacobian(&id_point(&gather(images, w)));
-                for &(r, c) in pattern {
-                    for &(_, coef) in &images[c] {
-                        write(coef * jac[(r, c)]);
-                    }
-                }
-            }
-            Block::Pinned {
-                model,
-                images,
-                pattern,
+                jacobian_pattern,
                 ..
             } => {
-                let jac = model.jacobian(&gather(images, w));
-                for &(r, c) in pattern {
-                    for &(_, coef) in &images[c] {
-                        write(coef * jac[(r, c)]);
+                for &(r, c) in jacobian_pattern {
+                    for &(g, _) in &images[c] {
+                        pattern.push(row0 + r, g);
                     }
                 }
             }
-            Block::Foot { model, images } => {
-                let (t, o, s) = foot_args(&gather(images, w));
-                let jac = model.jacobian(t, o, s);
-                let cols: &[usize] = if model.acceleration {
-                    &[0, 1, 2, 3, 4]
-                } else {
-                    &[0, 2, 3, 4]
-                };
-                for r in 0..2 {
-                    for &c in cols {
-                        for &(_, coef) in &images[c] {
-                            write(coef * jac[(r, c)]);
-                        }
+            Block::Linear { entries, .. } => {
+                for &(r, g, _) in entries {
+                    pattern.push(row0 + r, g);
+                }
+            }
+        }
+    }
+
+    /// Fills the Jacobian values in the order of the structure; returns how many.
+    fn jacobian_values(&self, w: &[f64], out: &mut [f64]) -> usize {
+        let mut e = 0;
+        match self {
+            Block::Model {
+                model,
+                images,
+                jacobian_pattern,
+                ..
+            } => {
+                let mut jac = [[0.0; MAX_VARS]; MAX_ROWS];
+                model.jacobian(&gather(images, w), &mut jac);
+                for &(r, c) in jacobian_pattern {
+                    for &(_, coef) in &images[c] {
+                        out[e] = coef * jac[r][c];
+                        e += 1;
                     }
                 }
             }
             Block::Linear { entries, .. } => {
                 for &(_, _, coef) in entries {
-                    write(coef);
+                    out[e] = coef;
+                    e += 1;
                 }
             }
         }
         e
-    }
-
-    fn hessian_local_pattern(&self) -> &[(usize, usize)] {
-        match self {
-            Block::InverseDynamics { model, .. } => model.hessian_pattern(),
-            Block::Pinned {
-                hessian_pattern, ..
-            } => hessian_pattern,
-            Block::Foot { model, .. } => model.hessian_pattern(),
-            Block::Linear { .. } => &[],
-        }
-    }
-
-    fn images(&self) -> &[Image] {
-        match self {
-            Block::InverseDynamics { images, .. } => &images[..],
-            Block::Pinned { images, .. } => &images[..],
-            Block::Foot { images, .. } => &images[..],
-            Block::Linear { .. } => &[],
-        }
     }
 
     fn hessian_structure(&self, pattern: &mut SparsityPattern) {
-        let images = self.images();
-        for &(a, b) in self.hessian_local_pattern() {
-            for &(ga, _) in &images[a] {
-                for &(gb, _) in &images[b] {
-                    let (r, c) = lower(ga, gb);
-                    pattern.push(r, c);
+        if let Block::Model {
+            images,
+            hessian_pattern,
+            ..
+        } = self
+        {
+            for &(a, b) in hessian_pattern {
+                for &(ga, _) in &images[a] {
+                    for &(gb, _) in &images[b] {
+                        let (r, c) = lower(ga, gb);
+                        pattern.push(r, c);
+                    }
                 }
             }
         }
     }
 
-    /// Fills `Σ yᵢ ∇²rᵢ` in the order of [`hessian_structure`](Self::hessian_structure),
-    /// returning how many values were written.
+    /// Fills `Σ yᵢ ∇²rᵢ` in the order of the structure; returns how many values.
     fn hessian_values(&self, w: &[f64], y: &[f64], out: &mut [f64]) -> usize {
+        let Block::Model {
+            model,
+            images,
+            hessian_pattern,
+            ..
+        } = self
+        else {
+            return 0;
+        };
+        let mut hess = [[0.0; MAX_VARS]; MAX_VARS];
+        model.hessian(&gather(images, w), y, &mut hess);
         let mut e = 0;
-        let mut emit = |images: &[Image], h: &dyn Fn(usize, usize) -> f64| {
-            for &(a, b) in self.hessian_local_pattern() {
-                let value = h(a, b);
-                for &(ga, ca) in &images[a] {
-                    for &(gb, cb) in &images[b] {
-                        // An off-diagonal local entry whose two images meet on the
-                        // diagonal contributes twice there (once per triangle).
-                        let twice = if a != b && ga == gb { 2.0 } else { 1.0 };
-                        out[e] = twice * ca * cb * value;
-                        e += 1;
-                    }
+        for &(a, b) in hessian_pattern {
+            for &(ga, ca) in &images[a] {
+                for &(gb, cb) in &images[b] {
+                    // An off-diagonal local entry whose two images meet on the diagonal
+                    // contributes twice there (once per triangle).
+                    let twice = if a != b && ga == gb { 2.0 } else { 1.0 };
+                    out[e] = twice * ca * cb * hess[a][b];
+                    e += 1;
                 }
             }
-        };
-        match self {
-            Block::InverseDynamics { model, images, .. } => {
-                let yv = Vector4::new(y[0], y[1], y[2], y[3]);
-                let hess = model.weighted_hessian(&id_point(&gather(images, w)), &yv);
-                emit(&images[..], &|a, b| hess[(a, b)]);
-            }
-            Block::Pinned { model, images, .. } => {
-                let yv = Vector4::new(y[0], y[1], y[2], y[3]);
-                let hess = model.weighted_hessian(&gather(images, w), &yv);
-                emit(&images[..], &|a, b| hess[(a, b)]);
-            }
-            Block::Foot { model, images } => {
-                let (t, o, s) = foot_args(&gather(images, w));
-                let hess: SMatrix<f64, 5, 5> =
-                    model.weighted_hessian(t, o, s, &Vector2::new(y[0], y[1]));
-                emit(&images[..], &|a, b| hess[(a, b)]);
-            }
-            Block::Linear { .. } => {}
         }
         e
     }
+}
+
+/// The local values `Σ c · w[g]` of every image (at most [`MAX_VARS`]).
+fn gather(images: &[Image], w: &[f64]) -> [f64; MAX_VARS] {
+    let mut z = [0.0; MAX_VARS];
+    for (zi, image) in z.iter_mut().zip(images) {
+        *zi = image.iter().map(|&(g, c)| c * w[g]).sum();
+    }
+    z
 }
 
 /// A family of constraint rows made of [`Block`]s, in order; every row an equality to zero.
@@ -363,8 +389,9 @@ pub(crate) struct IdImages {
 }
 
 impl IdImages {
-    pub(crate) fn into_images(self) -> Box<[Image; POINT_VARS]> {
-        let mut images: [Image; POINT_VARS] = std::array::from_fn(|_| Vec::new());
+    /// The 16 images in the order of [`col`].
+    pub(crate) fn into_images(self) -> Vec<Image> {
+        let mut images: Vec<Image> = vec![Vec::new(); POINT_VARS];
         for i in 0..4 {
             images[col::Q + i] = vec![(self.q[i], 1.0)];
         }
@@ -381,7 +408,7 @@ impl IdImages {
         for (i, l) in self.lambda.into_iter().enumerate() {
             images[col::LAMBDA + i] = l;
         }
-        Box::new(images)
+        images
     }
 }
 
