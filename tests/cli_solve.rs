@@ -163,3 +163,22 @@ fn bad_physical_options_are_refused() {
         assert!(stderr.contains(flag), "{args:?}: {stderr}");
     }
 }
+
+/// Printing into a closed pipe (`hopper solve all | head -1`) ends the program quietly, as
+/// other command-line tools do, never with a panic.
+#[test]
+fn a_closed_output_pipe_is_not_a_panic() {
+    let dir = std::env::temp_dir().join(format!("hopper-test-pipe-{}", std::process::id()));
+    let mut child = Command::new(env!("CARGO_BIN_EXE_hopper"))
+        .args(["solve", "vertical-hop", "--out", dir.to_str().unwrap()])
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .expect("the hopper binary runs");
+    drop(child.stdout.take());
+    let out = child.wait_with_output().expect("waits");
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    assert!(!out.status.success());
+    let _ = std::fs::remove_dir_all(&dir);
+}
