@@ -182,3 +182,17 @@ fn a_closed_output_pipe_is_not_a_panic() {
     assert!(!out.status.success());
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// A missing file is one message, naming the file, with its cause once.
+#[test]
+fn a_missing_file_is_one_clear_message() {
+    let out = hopper(&["verify", "/nonexistent/solution.json"]);
+    assert_eq!(out.status.code(), Some(2));
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(stderr.lines().count(), 1, "{stderr}");
+    assert!(
+        stderr.contains("cannot read /nonexistent/solution.json"),
+        "{stderr}"
+    );
+    assert_eq!(stderr.matches("os error 2").count(), 1, "{stderr}");
+}
