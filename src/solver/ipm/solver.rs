@@ -118,6 +118,8 @@ pub(crate) struct Workspace {
     pub diag_x: Vec<f64>,
     pub diag_c: Vec<f64>,
     pub rhs: Vec<f64>,
+    /// The diagonal the KKT solves refine against on top of the factored matrix (n + m).
+    pub refine_shift: Vec<f64>,
     pub filter: Filter,
     /// Whether f, ∇f, g, J and the residuals belong to the current x.
     pub evaluated: bool,
@@ -152,6 +154,7 @@ impl Workspace {
             diag_x: vec![0.0; n],
             diag_c: vec![0.0; m],
             rhs: vec![0.0; n + m],
+            refine_shift: vec![0.0; n + m],
             filter: Filter::with_capacity(2 * max_iter.min(100_000) + 8),
             evaluated: false,
         }
@@ -659,7 +662,24 @@ impl<K: KktSolver> IpmSolver<K> {
             let inertia = self.factor_with(delta_w, delta_c);
             let mut singular = inertia.zero > 0;
             if inertia == expected {
-                // Solve; an inaccurate solve counts as singular.
+                // Solve; an inaccurate solve counts as singular. A constraint-block
+                // perturbation δ_c that the factorization needed is first kept out of the
+                // direction by refining against the matrix without it (the factorization
+                // with δ_c then only preconditions); only where that refinement does not
+                // converge (a truly rank-deficient Jacobian) does the direction keep δ_c.
+                if delta_c > 0.0 && self.set_refinement_shift(delta_c) {
+                    match self.solve_direction(st.mu, false) {
+                        Some(ratio) if ratio <= MAX_RESIDUAL_RATIO => {
+                            if delta_w > 0.0 {
+                                st.delta_w_last = delta_w;
+                            }
+                            return Some(delta_w);
+                        }
+                        _ => {
+                            self.set_refinement_shift(0.0);
+                        }
+                    }
+                }
                 match self.solve_direction(st.mu, false) {
                     Some(ratio) if ratio <= MAX_RESIDUAL_RATIO => {
                         if delta_w > 0.0 {
@@ -696,7 +716,24 @@ impl<K: KktSolver> IpmSolver<K> {
         }
     }
 
-    /// Sets the diagonal for (δ_w, δ_c) and factors.
+    /// Makes the KKT solves refine against the factored matrix plus `delta_c` on every
+    /// constrained row (the matrix without the constraint perturbation δ_c). Returns
+    /// whether the KKT solver took it.
+    fn set_refinement_shift(&mut self, delta_c: f64) -> bool {
+        let layout = &self.layout;
+        let n = layout.n;
+        let shift = &mut self.ws.refine_shift;
+        shift.fill(0.0);
+        for (i, kind) in layout.rows.iter().enumerate() {
+            if *kind != RowKind::Free {
+                shift[n + i] = delta_c;
+            }
+        }
+        self.linear.set_refinement_shift(shift).is_ok()
+    }
+
+    /// Sets the diagonal for (δ_w, δ_c) and factors (which makes the solves refine against
+    /// the factored matrix itself again).
     fn factor_with(&mut self, delta_w: f64, delta_c: f64) -> Inertia {
         let layout = &self.layout;
         let ws = &mut self.ws;

@@ -202,6 +202,7 @@ impl KktSolver for FaerLdlt {
             });
         }
         self.values.copy_from_slice(values);
+        self.refinement.clear_shift();
         self.regularized.copy_from_slice(values);
         self.max_abs = row_max(&self.pattern, values, &mut self.row_max);
         for (i, &slot) in self.pattern.diag_slots().iter().enumerate() {
@@ -234,6 +235,10 @@ impl KktSolver for FaerLdlt {
                 })
             }
         }
+    }
+
+    fn set_refinement_shift(&mut self, shift: &[f64]) -> Result<(), KktError> {
+        self.refinement.set_shift(shift)
     }
 
     fn solve(&mut self, rhs: &mut [f64]) -> Result<f64, KktError> {

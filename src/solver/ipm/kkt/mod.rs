@@ -109,4 +109,14 @@ pub trait KktSolver: Sized + std::fmt::Debug {
     /// # Errors
     /// [`KktError::NotFactored`] after a failed factorization, [`KktError::Dimension`].
     fn solve(&mut self, rhs: &mut [f64]) -> Result<f64, KktError>;
+
+    /// Makes later [`solve`](KktSolver::solve)s refine against `K + diag(shift)` instead of
+    /// the factored `K` (the factorization then only preconditions): a regularization that
+    /// the factorization needed is kept out of the solution where refinement can remove it.
+    /// `shift` has the matrix's dimension; all zeros restores the default, and so does every
+    /// [`factor`](KktSolver::factor).
+    ///
+    /// # Errors
+    /// [`KktError::Dimension`] if `shift` has the wrong length.
+    fn set_refinement_shift(&mut self, shift: &[f64]) -> Result<(), KktError>;
 }

@@ -77,6 +77,10 @@ pub(crate) struct Refinement {
     rhs: Vec<f64>,
     residual: Vec<f64>,
     solution: Vec<f64>,
+    /// Diagonal added to the factored matrix for the residuals (see
+    /// [`KktSolver::set_refinement_shift`](super::KktSolver::set_refinement_shift)).
+    shift: Vec<f64>,
+    shifted: bool,
 }
 
 impl Refinement {
@@ -85,7 +89,31 @@ impl Refinement {
             rhs: vec![0.0; dim],
             residual: vec![0.0; dim],
             solution: vec![0.0; dim],
+            shift: vec![0.0; dim],
+            shifted: false,
         }
+    }
+
+    /// Refines against the factored matrix itself again (called by every factorization).
+    pub fn clear_shift(&mut self) {
+        if self.shifted {
+            self.shift.fill(0.0);
+            self.shifted = false;
+        }
+    }
+
+    /// Sets the diagonal shift of the matrix refined against.
+    pub fn set_shift(&mut self, shift: &[f64]) -> Result<(), super::KktError> {
+        if shift.len() != self.shift.len() {
+            return Err(super::KktError::Dimension {
+                what: "refinement shift",
+                got: shift.len(),
+                expected: self.shift.len(),
+            });
+        }
+        self.shift.copy_from_slice(shift);
+        self.shifted = shift.iter().any(|&v| v != 0.0);
+        Ok(())
     }
 
     /// Solves `K v = rhs` in place: one `backsolve` with the (regularized) factorization,
@@ -107,6 +135,16 @@ impl Refinement {
         let mut ratio = f64::INFINITY;
         for _ in 0..=MAX_REFINEMENT_STEPS {
             pattern.mul_vec(values, &self.solution, &mut self.residual);
+            if self.shifted {
+                for ((r, d), v) in self
+                    .residual
+                    .iter_mut()
+                    .zip(&self.shift)
+                    .zip(&self.solution)
+                {
+                    *r += d * v;
+                }
+            }
             for (r, b) in self.residual.iter_mut().zip(&self.rhs) {
                 *r = b - *r;
             }
