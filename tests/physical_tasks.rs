@@ -3,8 +3,7 @@
 //! their own scheme, and confirmed by the continuous replay — while the implicit-Euler plan
 //! of the same flip is not.
 //!
-//! The native solver converges on three of the four (the forward hop stalls 1e-7 short of
-//! feasibility; see the issue notes); IPOPT, with `--features ipopt`, on all four.
+//! Both solvers converge on all four (IPOPT with `--features ipopt`) to the same optima.
 
 use hopper::io::SolutionFile;
 use hopper::model::{Actuation, Mode};
@@ -105,15 +104,19 @@ fn physical_back_flip_is_real_and_its_implicit_euler_twin_is_not() {
 }
 
 #[test]
-fn physical_vertical_hop_and_front_flip_are_real() {
+fn physical_hops_and_front_flip_are_real() {
     let backend = Backend::Native(default_native_options());
-    for name in ["vertical-hop-physical", "front-flip-physical"] {
+    for name in [
+        "vertical-hop-physical",
+        "forward-hop-physical",
+        "front-flip-physical",
+    ] {
         let file = solved(&builtin(name).expect("built in"), &backend);
         assert_real(&file);
     }
 }
 
-/// IPOPT on all four, and the same optimum as the native solver where that converges.
+/// IPOPT on all four, and the same optimum as the native solver.
 #[cfg(feature = "ipopt")]
 #[test]
 fn ipopt_plans_of_all_four_are_real_and_agree_with_native() {
@@ -123,9 +126,6 @@ fn ipopt_plans_of_all_four_are_real_and_agree_with_native() {
         let task = builtin(name).expect("built in");
         let file = solved(&task, &ipopt);
         assert_real(&file);
-        if name == "forward-hop-physical" {
-            continue;
-        }
         let other = solved(&task, &native);
         let (a, b) = (file.solver.cost.unwrap(), other.solver.cost.unwrap());
         assert!(
