@@ -232,3 +232,61 @@ fn wrong_lengths_are_errors_not_panics() {
     assert!(solver.factor(&[1.0, -1.0]).is_ok());
     assert!(solver.solve(&mut [1.0]).is_err());
 }
+
+/// With a refinement shift, a solve refines against the factored matrix plus the shift:
+/// factoring `K − δ I` on the dual rows and shifting by `+δ` solves `K` itself (the
+/// regularization that the factorization needed is kept out of the solution).
+#[test]
+fn refinement_shift_solves_the_unshifted_matrix() {
+    fn shifted<K: KktSolver>(
+        pattern: &KktPattern,
+        values: &[f64],
+        dense: &DMatrix<f64>,
+        b: &DVector<f64>,
+        n: usize,
+    ) -> f64 {
+        let delta = 1e-4;
+        let mut regularized = values.to_vec();
+        for (i, &slot) in pattern.diag_slots().iter().enumerate() {
+            if i >= n {
+                regularized[slot] -= delta;
+            }
+        }
+        let mut solver = K::new(pattern).expect("analysis");
+        solver.factor(&regularized).expect("right length");
+        let shift: Vec<f64> = (0..pattern.dim())
+            .map(|i| if i >= n { delta } else { 0.0 })
+            .collect();
+        solver.set_refinement_shift(&shift).expect("right length");
+        let mut x = b.as_slice().to_vec();
+        solver.solve(&mut x).expect("factored");
+        (dense * DVector::from_column_slice(&x) - b).amax()
+    }
+    let mut rng = Lcg(99);
+    let mut checked = 0;
+    for _ in 0..40 {
+        let n = 6 + rng.below(10);
+        let m = 1 + rng.below(n / 2);
+        let (entries, raw, dense) = random_kkt(&mut rng, n, m, 0.5, 2 * n);
+        let (_, min_abs) = dense_inertia(&dense);
+        if min_abs < 1e-3 {
+            continue;
+        }
+        let dual = (0..n + m).map(|k| k >= n).collect();
+        let (pattern, slots) =
+            KktPattern::from_entries(n + m, &entries, dual).expect("valid entries");
+        let mut values = vec![0.0; pattern.nnz()];
+        for (s, v) in slots.iter().zip(&raw) {
+            values[*s] += v;
+        }
+        let b = DVector::from_fn(n + m, |_, _| rng.next());
+        for residual in [
+            shifted::<SparseLdl>(&pattern, &values, &dense, &b, n),
+            shifted::<FaerLdlt>(&pattern, &values, &dense, &b, n),
+        ] {
+            assert!(residual <= 1e-9 * (1.0 + b.amax()), "residual {residual:e}");
+        }
+        checked += 1;
+    }
+    assert!(checked >= 20, "only {checked} cases");
+}
