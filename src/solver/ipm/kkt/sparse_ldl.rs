@@ -7,7 +7,10 @@
 //! permutes the matrix on each call, which for the hopper's very sparse KKT matrices
 //! (about 8 entries of L per column) costs several times the arithmetic. No pivoting:
 //! like [`FaerLdlt`](super::FaerLdlt) it relies on the static regularization and on
-//! iterative refinement, and counts the inertia from the signs of D.
+//! iterative refinement, and counts the inertia from the signs of D. Unlike it, it factors
+//! the symmetrically equilibrated matrix `S K S` (`S = diag(1/√max_j |K_ij|)`), so that
+//! barrier terms of size 1/μ do not set the scale of every residual: refinement then
+//! resolves a small constraint residual in its own units.
 
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::sparse::SymbolicSparseColMatRef;
