@@ -77,6 +77,18 @@ fn random_kkt(
     (entries, values, dense)
 }
 
+/// The KKT pattern of n primal and m dual rows from `random_kkt`'s entries, and its values
+/// in the pattern's slot order.
+fn assemble(n: usize, m: usize, entries: &[(usize, usize)], raw: &[f64]) -> (KktPattern, Vec<f64>) {
+    let dual = (0..n + m).map(|k| k >= n).collect();
+    let (pattern, slots) = KktPattern::from_entries(n + m, entries, dual).expect("valid entries");
+    let mut values = vec![0.0; pattern.nnz()];
+    for (s, v) in slots.iter().zip(raw) {
+        values[*s] += v;
+    }
+    (pattern, values)
+}
+
 fn dense_inertia(a: &DMatrix<f64>) -> (Inertia, f64) {
     let eig = SymmetricEigen::new(a.clone());
     let mut inertia = Inertia::default();
@@ -128,13 +140,7 @@ fn counted_inertia_matches_dense_eigenvalues_and_solves_are_accurate() {
         if min_abs < 1e-6 {
             continue; // numerically singular: no reliable reference inertia
         }
-        let dual = (0..n + m).map(|k| k >= n).collect();
-        let (pattern, slots) =
-            KktPattern::from_entries(n + m, &entries, dual).expect("valid entries");
-        let mut values = vec![0.0; pattern.nnz()];
-        for (s, v) in slots.iter().zip(&raw) {
-            values[*s] += v;
-        }
+        let (pattern, values) = assemble(n, m, &entries, &raw);
         if inertia.positive < n {
             indefinite_h += 1;
         }
@@ -164,13 +170,7 @@ fn inertia_of_dense_kkt_matrices_supernodal_factorization() {
         if min_abs < 1e-6 {
             continue;
         }
-        let dual = (0..n + m).map(|k| k >= n).collect();
-        let (pattern, slots) =
-            KktPattern::from_entries(n + m, &entries, dual).expect("valid entries");
-        let mut values = vec![0.0; pattern.nnz()];
-        for (s, v) in slots.iter().zip(&raw) {
-            values[*s] += v;
-        }
+        let (pattern, values) = assemble(n, m, &entries, &raw);
         let mut solver =
             FaerLdlt::with_kind(&pattern, FactorizationKind::Supernodal).expect("analysis");
         supernodal += usize::from(solver.is_supernodal());
@@ -272,13 +272,7 @@ fn refinement_shift_solves_the_unshifted_matrix() {
         if min_abs < 1e-3 {
             continue;
         }
-        let dual = (0..n + m).map(|k| k >= n).collect();
-        let (pattern, slots) =
-            KktPattern::from_entries(n + m, &entries, dual).expect("valid entries");
-        let mut values = vec![0.0; pattern.nnz()];
-        for (s, v) in slots.iter().zip(&raw) {
-            values[*s] += v;
-        }
+        let (pattern, values) = assemble(n, m, &entries, &raw);
         let b = DVector::from_fn(n + m, |_, _| rng.next());
         for residual in [
             shifted::<SparseLdl>(&pattern, &values, &dense, &b, n),
