@@ -196,3 +196,38 @@ fn a_missing_file_is_one_clear_message() {
     );
     assert_eq!(stderr.matches("os error 2").count(), 1, "{stderr}");
 }
+
+/// `--stretch F`: the same hop with every phase F times as long and h / F, written as
+/// TASK-xF; refused for the pure-dynamics task and for F = 0.
+#[test]
+fn stretch_solves_the_same_motion_on_a_finer_grid() {
+    let dir = std::env::temp_dir().join(format!("hopper-test-stretch-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let out = hopper(&[
+        "solve",
+        "vertical-hop",
+        "--stretch",
+        "4",
+        "--quiet",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stdout)
+    );
+    let file = SolutionFile::read(&dir.join("vertical-hop-x4/solution.json")).unwrap();
+    assert_eq!(file.num_knots(), 300);
+    assert!((file.params.h - 0.0025).abs() < 1e-15);
+    assert_eq!(file.solver.status, "converged");
+    for args in [
+        &["solve", "dynamics", "--stretch", "2"][..],
+        &["solve", "vertical-hop", "--stretch", "0"][..],
+    ] {
+        let out = hopper(args);
+        assert_eq!(out.status.code(), Some(2), "{args:?}");
+        assert!(String::from_utf8_lossy(&out.stderr).contains("stretch"));
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -80,6 +80,30 @@ fn physical_tasks_are_built_in_as_problem_md_defines_them() {
     }
 }
 
+/// Stretching keeps a task's motion, actuation, scheme and options; factor 1 is the task.
+#[test]
+fn stretched_tasks_keep_their_leg_and_motion() {
+    use hopper::ocp::tasks::{BUILTIN_TASKS, stretched};
+    for name in BUILTIN_TASKS.iter().skip(1).chain(&PHYSICAL_TASKS) {
+        assert_eq!(stretched(name, 1), builtin(name), "{name}");
+        let task = builtin(name).expect("built in");
+        let long = stretched(name, 3).expect("stretches");
+        assert_eq!(long.num_knots(), 3 * task.num_knots());
+        assert!((long.params.h - task.params.h / 3.0).abs() < 1e-15);
+        assert_eq!(long.scheme, task.scheme);
+        assert_eq!(long.actuation, task.actuation);
+        assert_eq!(long.options, task.options);
+        assert_eq!(long.x_init, task.x_init);
+        assert_eq!(
+            long.goal.as_ref().map(|g| g.state),
+            task.goal.map(|g| g.state)
+        );
+        assert_eq!(long.name, format!("{name}-x3"));
+    }
+    assert!(stretched("dynamics", 2).is_none());
+    assert!(stretched("back-flip", 0).is_none());
+}
+
 #[test]
 fn physical_back_flip_is_real_and_its_implicit_euler_twin_is_not() {
     let backend = Backend::Native(default_native_options());

@@ -7,7 +7,7 @@ use anyhow::{Context, bail};
 use clap::{Args, ValueEnum};
 use hopper::io::csv::write_trajectory_csv;
 use hopper::ocp::Task;
-use hopper::ocp::tasks::{BUILTIN_TASKS, builtin};
+use hopper::ocp::tasks::{BUILTIN_TASKS, builtin, stretched};
 use hopper::pipeline::{Backend, SolveOutcome, solve_task};
 use hopper::solver::SolveStatus;
 use hopper::solver::ipm::{IpmOptions, IterationRecord, MuStrategy};
@@ -47,6 +47,10 @@ pub struct SolveArgs {
     /// Physical-leg options (PROBLEM.md §6).
     #[command(flatten)]
     pub physics: super::physics::PhysicsArgs,
+    /// Stretch a hop or flip: every phase F times as many knots, h divided by F (the same
+    /// motion at a finer time step; the output directory is TASK-xF).
+    #[arg(long, value_name = "F", default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..=4096))]
+    pub stretch: u32,
     /// Scaled overall optimality tolerance (IPOPT's `tol`).
     #[arg(long, default_value_t = 1e-8)]
     pub tol: f64,
@@ -87,9 +91,17 @@ impl SolveArgs {
         names
             .into_iter()
             .map(|name| {
-                let mut task = builtin(name).with_context(|| {
-                    format!("unknown task `{name}`; `hopper tasks` lists them, or use `all`")
-                })?;
+                let mut task = if self.stretch == 1 {
+                    builtin(name).with_context(|| {
+                        format!("unknown task `{name}`; `hopper tasks` lists them, or use `all`")
+                    })?
+                } else {
+                    stretched(name, self.stretch as usize).with_context(|| {
+                        format!(
+                            "cannot stretch `{name}`: --stretch applies to the built-in hops and flips (`hopper tasks`)"
+                        )
+                    })?
+                };
                 self.physics.apply(&mut task)?;
                 Ok(task)
             })

@@ -253,37 +253,63 @@ pub fn dynamics_task(params: Params) -> Task {
 /// A built-in task by name (a paper task or a physical one) with default parameters, or
 /// `None` for an unknown name.
 pub fn builtin(name: &str) -> Option<Task> {
-    let params = Params::default();
     if name == "dynamics" {
-        return Some(dynamics_task(params));
+        return Some(dynamics_task(Params::default()));
     }
-    if let Some(&(_, paper, [before, flight, after])) = PHYSICAL.iter().find(|p| p.0 == name) {
-        let m = Maneuver {
-            stance_before: before,
-            flight,
-            stance_after: after,
-            ..maneuver(paper)?
-        };
-        let mut task = m.task(name, describe(name).unwrap_or_default(), params);
+    stretched(name, 1)
+}
+
+/// The maneuver of a built-in hop or flip (paper or physical) and whether it is physical.
+fn builtin_maneuver(name: &str) -> Option<(Maneuver, bool)> {
+    match PHYSICAL.iter().find(|p| p.0 == name) {
+        Some(&(_, paper, [before, flight, after])) => Some((
+            Maneuver {
+                stance_before: before,
+                flight,
+                stance_after: after,
+                ..maneuver(paper)?
+            },
+            true,
+        )),
+        None => Some((maneuver(name)?, false)),
+    }
+}
+
+/// A built-in hop or flip with every phase `factor` (≥ 1) times as many knots and h divided
+/// by `factor`: the same motion at a finer time step (`factor = 1` is the task itself), with
+/// the task's own actuation, scheme and options. `None` for `dynamics`, an unknown name or
+/// `factor = 0`.
+pub fn stretched(name: &str, factor: usize) -> Option<Task> {
+    if factor == 0 {
+        return None;
+    }
+    let (m, physical) = builtin_maneuver(name)?;
+    let params = Params::default().with_time_step(Params::default().h / factor as f64);
+    let mut task = m
+        .stretched(factor)
+        .task(name, describe(name).unwrap_or_default(), params);
+    if physical {
         task.actuation = Actuation::Knee;
         task.scheme = Scheme::HermiteSimpson;
         task.options = TaskOptions::physical();
-        return Some(task);
     }
-    let m = maneuver(name)?;
-    Some(m.task(name, describe(name).unwrap_or_default(), params))
+    if factor > 1 {
+        task.name = format!("{name}-x{factor}");
+        task.description = format!(
+            "{} (stretched ×{factor}: {} knots, h = {} s)",
+            task.description,
+            task.num_knots(),
+            task.params.h
+        );
+    }
+    Some(task)
 }
 
 /// The vertical hop with every phase `factor` times as long in knots and `h` divided by
-/// `factor`, so that the motion is the same (75·factor knots).
+/// `factor`, so that the motion is the same (75·factor knots), named `vertical-hop-x{factor}`
+/// (also for factor 1).
 pub fn stretched_vertical_hop(factor: usize) -> Option<Task> {
-    let m = maneuver("vertical-hop")?.stretched(factor.max(1));
-    let params = Params::default().with_time_step(0.01 / factor.max(1) as f64);
-    let mut task = m.task(
-        &format!("vertical-hop-x{factor}"),
-        &format!("vertical hop stretched to {} knots", 75 * factor),
-        params,
-    );
+    let mut task = stretched("vertical-hop", factor.max(1))?;
     task.name = format!("vertical-hop-x{factor}");
     Some(task)
 }
