@@ -58,6 +58,11 @@ pub struct IterationRecord {
     pub d_norm: f64,
     /// The Hessian perturbation δ_w used for that step, if any.
     pub regularization: Option<f64>,
+    /// The constraint-block perturbation δ_c of that step's factorization, if any (the
+    /// direction itself is refined against the matrix without it where that converges).
+    pub constraint_regularization: Option<f64>,
+    /// KKT factorizations that step took (inertia-correction attempts).
+    pub factorizations: usize,
     /// Step size of the bound multipliers.
     pub alpha_du: f64,
     /// Step size of the primal variables (and of y).
@@ -71,8 +76,7 @@ pub struct IterationRecord {
 
 impl IterationRecord {
     /// IPOPT's header line for the log.
-    pub const HEADER: &'static str =
-        "iter    objective    inf_pr   inf_du lg(mu)  ||d||  lg(rg) alpha_du alpha_pr  ls";
+    pub const HEADER: &'static str = "iter    objective    inf_pr   inf_du lg(mu)  ||d||  lg(rg) alpha_du alpha_pr  ls lg(dc) fac";
 }
 
 /// C's `%.{prec}e`: mantissa, `e`, sign and at least two exponent digits.
@@ -94,16 +98,20 @@ pub fn c_exp(v: f64, prec: usize) -> String {
 }
 
 impl fmt::Display for IterationRecord {
-    /// A row as IPOPT prints it:
-    /// `%4d%c%14.7e %7.2e %7.2e %5.1f %7.2e %5s %7.2e %7.2e%c%3d`.
+    /// A row as IPOPT prints it, `%4d%c%14.7e %7.2e %7.2e %5.1f %7.2e %5s %7.2e %7.2e%c%3d`,
+    /// followed by lg(δ_c) and the number of factorizations.
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let rg = match self.regularization {
             Some(d) if d > 0.0 => format!("{:5.1}", d.log10()),
             _ => "   - ".to_string(),
         };
+        let dc = match self.constraint_regularization {
+            Some(d) if d > 0.0 => format!("{:6.1}", d.log10()),
+            _ => "    - ".to_string(),
+        };
         write!(
             f,
-            "{:4}{}{:>14} {:>7} {:>7} {:5.1} {:>7} {:>5} {:>7} {:>7}{}{:3}",
+            "{:4}{}{:>14} {:>7} {:>7} {:5.1} {:>7} {:>5} {:>7} {:>7}{}{:3} {} {:3}",
             self.iter,
             if self.restoration { 'r' } else { ' ' },
             c_exp(self.objective, 7),
@@ -115,7 +123,9 @@ impl fmt::Display for IterationRecord {
             c_exp(self.alpha_du, 2),
             c_exp(self.alpha_pr, 2),
             self.step_kind.tag(),
-            self.ls
+            self.ls,
+            dc,
+            self.factorizations
         )
     }
 }

@@ -169,6 +169,10 @@ pub(crate) struct State {
     pub theta_max: f64,
     pub theta_min: f64,
     pub delta_w_last: f64,
+    /// δ_c of the last direction (0 if none).
+    pub delta_c_step: f64,
+    /// KKT factorizations of the last direction.
+    pub factorizations_step: usize,
     pub iter: usize,
 }
 
@@ -356,6 +360,8 @@ impl<K: KktSolver> IpmSolver<K> {
             theta_max: 1e4 * theta0.max(1.0),
             theta_min: 1e-4 * theta0.max(1.0),
             delta_w_last: 0.0,
+            delta_c_step: 0.0,
+            factorizations_step: 0,
             iter: 0,
         };
         self.ws.filter.clear();
@@ -368,6 +374,8 @@ impl<K: KktSolver> IpmSolver<K> {
             mu: st.mu,
             d_norm: 0.0,
             regularization: None,
+            constraint_regularization: None,
+            factorizations: 0,
             alpha_du: 0.0,
             alpha_pr: 0.0,
             step_kind: StepKind::Initial,
@@ -428,6 +436,8 @@ impl<K: KktSolver> IpmSolver<K> {
                     rec.step_kind = StepKind::Restoration;
                     rec.d_norm = 0.0;
                     rec.regularization = None;
+                    rec.constraint_regularization = None;
+                    rec.factorizations = 0;
                     rec.alpha_du = 1.0;
                     rec.alpha_pr = 1.0;
                     rec.ls = 0;
@@ -444,6 +454,9 @@ impl<K: KktSolver> IpmSolver<K> {
                 Some(ls) => {
                     rec.d_norm = self.ws.dir.primal_inf_norm();
                     rec.regularization = if delta_w > 0.0 { Some(delta_w) } else { None };
+                    rec.constraint_regularization =
+                        (st.delta_c_step > 0.0).then_some(st.delta_c_step);
+                    rec.factorizations = st.factorizations_step;
                     rec.alpha_pr = ls.alpha_pr;
                     rec.alpha_du = ls.alpha_du;
                     rec.step_kind = ls.kind;
@@ -464,6 +477,8 @@ impl<K: KktSolver> IpmSolver<K> {
                     rec.step_kind = StepKind::Restoration;
                     rec.d_norm = 0.0;
                     rec.regularization = None;
+                    rec.constraint_regularization = None;
+                    rec.factorizations = 0;
                     rec.alpha_du = 1.0;
                     rec.alpha_pr = 1.0;
                     rec.ls = 0;
@@ -658,8 +673,11 @@ impl<K: KktSolver> IpmSolver<K> {
         let mut delta_w = 0.0;
         let mut delta_c = 0.0;
         let mut attempt = 0usize;
+        st.factorizations_step = 0;
         loop {
             let inertia = self.factor_with(delta_w, delta_c);
+            st.factorizations_step += 1;
+            st.delta_c_step = delta_c;
             let mut singular = inertia.zero > 0;
             if inertia == expected {
                 // Solve; an inaccurate solve counts as singular. A constraint-block
