@@ -333,114 +333,72 @@ impl InverseDynamics {
     }
 }
 
-/// The foot's velocity `J_f(q) v` (m/s) or, with `v` an acceleration and `rates` the
-/// velocity, the foot's acceleration `J_f(q) a + J̇_f(q, q̇) q̇`; see [`FootRate`].
+/// The foot's velocity `J_f(θ1) v = [v_x + a c1 v_θ1, v_y + a s1 v_θ1]` (m/s, `a = ½ l1`),
+/// with exact derivatives over the local variables of [`foot_col`].
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct FootRate {
+pub struct FootVelocity {
     /// ½ l1, m.
     pub half_l1: f64,
-    /// Whether the residual is the foot's acceleration (adds `J̇_f q̇`) rather than its
-    /// velocity.
-    pub acceleration: bool,
 }
 
-/// Columns of a [`FootRate`] residual: `[θ1, ω1 (the rate in J̇_f q̇), s_x, s_y, s_θ1]` where
-/// `s` is the vector J_f multiplies (velocity or acceleration).
+/// Columns of a [`FootVelocity`] residual: `[θ1, v_x, v_y, v_θ1]`.
 pub mod foot_col {
     /// θ1.
     pub const THETA1: usize = 0;
-    /// θ̇1 (only in the acceleration form).
-    pub const OMEGA1: usize = 1;
-    /// s_x.
-    pub const SX: usize = 2;
-    /// s_y.
-    pub const SY: usize = 3;
-    /// s_θ1.
-    pub const STHETA1: usize = 4;
+    /// v_x.
+    pub const VX: usize = 1;
+    /// v_y.
+    pub const VY: usize = 2;
+    /// v_θ1.
+    pub const VTHETA1: usize = 3;
 }
 
-impl FootRate {
-    /// `J_f(θ1) s (+ J̇_f q̇)`: `[s_x + a c1 s_θ1 (− a s1 ω1²), s_y + a s1 s_θ1 (+ a c1 ω1²)]`.
-    pub fn residual(&self, theta1: f64, omega1: f64, s: [f64; 3]) -> Vector2<f64> {
+impl FootVelocity {
+    /// The residual `J_f(θ1) v` for `v = [v_x, v_y, v_θ1]`.
+    pub fn residual(&self, theta1: f64, v: [f64; 3]) -> Vector2<f64> {
         let (s1, c1) = theta1.sin_cos();
         let a = self.half_l1;
-        let w = if self.acceleration {
-            omega1 * omega1
-        } else {
-            0.0
-        };
-        Vector2::new(
-            s[0] + a * c1 * s[2] - a * s1 * w,
-            s[1] + a * s1 * s[2] + a * c1 * w,
-        )
+        Vector2::new(v[0] + a * c1 * v[2], v[1] + a * s1 * v[2])
     }
 
-    /// The Jacobian (2 × 5) in the columns of [`foot_col`].
-    pub fn jacobian(&self, theta1: f64, omega1: f64, s: [f64; 3]) -> SMatrix<f64, 2, 5> {
+    /// The Jacobian (2 × 4) in the columns of [`foot_col`].
+    pub fn jacobian(&self, theta1: f64, v: [f64; 3]) -> SMatrix<f64, 2, 4> {
         let (s1, c1) = theta1.sin_cos();
         let a = self.half_l1;
-        let (w, dw) = if self.acceleration {
-            (omega1 * omega1, 2.0 * omega1)
-        } else {
-            (0.0, 0.0)
-        };
-        SMatrix::<f64, 2, 5>::new(
-            -a * s1 * s[2] - a * c1 * w,
-            -a * s1 * dw,
+        SMatrix::<f64, 2, 4>::new(
+            -a * s1 * v[2],
             1.0,
             0.0,
             a * c1,
-            a * c1 * s[2] - a * s1 * w,
-            a * c1 * dw,
+            a * c1 * v[2],
             0.0,
             1.0,
             a * s1,
         )
     }
 
-    /// The Hessian of `yᵀ r` (5 × 5, symmetric) in the columns of [`foot_col`].
+    /// The Hessian of `yᵀ r` (4 × 4, symmetric) in the columns of [`foot_col`].
     pub fn weighted_hessian(
         &self,
         theta1: f64,
-        omega1: f64,
-        s: [f64; 3],
+        v: [f64; 3],
         y: &Vector2<f64>,
-    ) -> SMatrix<f64, 5, 5> {
+    ) -> SMatrix<f64, 4, 4> {
         use foot_col::*;
         let (s1, c1) = theta1.sin_cos();
         let a = self.half_l1;
-        let (y0, y1) = (y[0], y[1]);
-        let mut h = SMatrix::<f64, 5, 5>::zeros();
-        let (w, dw, ddw) = if self.acceleration {
-            (omega1 * omega1, 2.0 * omega1, 2.0)
-        } else {
-            (0.0, 0.0, 0.0)
-        };
-        h[(THETA1, THETA1)] =
-            y0 * (-a * c1 * s[2] + a * s1 * w) + y1 * (-a * s1 * s[2] - a * c1 * w);
-        let t_s = -y0 * a * s1 + y1 * a * c1;
-        h[(THETA1, STHETA1)] = t_s;
-        h[(STHETA1, THETA1)] = t_s;
-        let t_o = y0 * (-a * c1 * dw) + y1 * (-a * s1 * dw);
-        h[(THETA1, OMEGA1)] = t_o;
-        h[(OMEGA1, THETA1)] = t_o;
-        h[(OMEGA1, OMEGA1)] = y0 * (-a * s1 * ddw) + y1 * (a * c1 * ddw);
+        let mut h = SMatrix::<f64, 4, 4>::zeros();
+        h[(THETA1, THETA1)] = y[0] * (-a * c1 * v[2]) + y[1] * (-a * s1 * v[2]);
+        let t_v = -y[0] * a * s1 + y[1] * a * c1;
+        h[(THETA1, VTHETA1)] = t_v;
+        h[(VTHETA1, THETA1)] = t_v;
         h
     }
 
     /// Lower-triangle positions that [`weighted_hessian`](Self::weighted_hessian) may fill.
     pub fn hessian_pattern(&self) -> &'static [(usize, usize)] {
         use foot_col::*;
-        if self.acceleration {
-            &[
-                (THETA1, THETA1),
-                (STHETA1, THETA1),
-                (OMEGA1, THETA1),
-                (OMEGA1, OMEGA1),
-            ]
-        } else {
-            &[(THETA1, THETA1), (STHETA1, THETA1)]
-        }
+        &[(THETA1, THETA1), (VTHETA1, THETA1)]
     }
 }
 

@@ -19,7 +19,7 @@
 
 use crate::model::Params;
 use crate::model::inverse_dynamics::{
-    FootRate, Form, InverseDynamics, PINNED_VARS, PinnedInverseDynamics, pinned_col,
+    FootVelocity, Form, InverseDynamics, PINNED_VARS, PinnedInverseDynamics, pinned_col,
 };
 use crate::model::{Actuation, Mode};
 use crate::ocp::StepKind;
@@ -191,9 +191,8 @@ impl HermiteSimpson<'_> {
         let l = &self.layout;
         let h = self.params.h;
         let impulse_model = self.dynamics_model(Form::Impulse);
-        let foot = FootRate {
+        let foot = FootVelocity {
             half_l1: 0.5 * self.params.l1,
-            acceleration: false,
         };
         let mut blocks = Vec::new();
         for k in 0..l.steps() {
@@ -226,7 +225,6 @@ impl HermiteSimpson<'_> {
                 foot,
                 vec![
                     vec![(next.q[2], 1.0)],
-                    Vec::new(),
                     vec![(next.v[0], 1.0)],
                     vec![(next.v[1], 1.0)],
                     vec![(next.v[2], 1.0)],

@@ -10,7 +10,8 @@ use nalgebra::{SMatrix, Vector2, Vector4};
 
 use crate::model::Control;
 use crate::model::inverse_dynamics::{
-    FootRate, InverseDynamics, PINNED_VARS, POINT_VARS, PinnedInverseDynamics, Point, col, foot_col,
+    FootVelocity, InverseDynamics, PINNED_VARS, POINT_VARS, PinnedInverseDynamics, Point, col,
+    foot_col,
 };
 use crate::ocp::constraints::ConstraintFamily;
 use crate::ocp::layout::lower;
@@ -116,48 +117,37 @@ impl LocalModel for PinnedInverseDynamics {
     }
 }
 
-fn foot_args(v: &[f64]) -> (f64, f64, [f64; 3]) {
+fn foot_args(v: &[f64]) -> (f64, [f64; 3]) {
     (
         v[foot_col::THETA1],
-        v[foot_col::OMEGA1],
-        [v[foot_col::SX], v[foot_col::SY], v[foot_col::STHETA1]],
+        [v[foot_col::VX], v[foot_col::VY], v[foot_col::VTHETA1]],
     )
 }
 
-impl LocalModel for FootRate {
+impl LocalModel for FootVelocity {
     fn rows(&self) -> usize {
         2
     }
     fn vars(&self) -> usize {
-        5
+        4
     }
     fn residual(&self, z: &[f64], out: &mut [f64]) {
-        let (t, o, s) = foot_args(z);
-        out.copy_from_slice(FootRate::residual(self, t, o, s).as_slice());
+        let (t, v) = foot_args(z);
+        out.copy_from_slice(FootVelocity::residual(self, t, v).as_slice());
     }
     fn jacobian(&self, z: &[f64], out: &mut LocalJacobian) {
-        let (t, o, s) = foot_args(z);
-        copy_into(&FootRate::jacobian(self, t, o, s), out);
+        let (t, v) = foot_args(z);
+        copy_into(&FootVelocity::jacobian(self, t, v), out);
     }
     fn hessian(&self, z: &[f64], y: &[f64], out: &mut LocalHessian) {
-        let (t, o, s) = foot_args(z);
-        copy_into(
-            &self.weighted_hessian(t, o, s, &Vector2::new(y[0], y[1])),
-            out,
-        );
+        let (t, v) = foot_args(z);
+        copy_into(&self.weighted_hessian(t, v, &Vector2::new(y[0], y[1])), out);
     }
     fn jacobian_pattern(&self) -> Vec<(usize, usize)> {
-        let cols: &[usize] = if self.acceleration {
-            &[0, 1, 2, 3, 4]
-        } else {
-            &[0, 2, 3, 4]
-        };
-        (0..2)
-            .flat_map(|r| cols.iter().map(move |&c| (r, c)))
-            .collect()
+        (0..2).flat_map(|r| (0..4).map(move |c| (r, c))).collect()
     }
     fn hessian_pattern(&self) -> Vec<(usize, usize)> {
-        FootRate::hessian_pattern(self).to_vec()
+        FootVelocity::hessian_pattern(self).to_vec()
     }
 }
 
