@@ -43,7 +43,8 @@
 //!      "solvers": [
 //!        {"solver": "native-ipm", "status": "converged", "iterations": 9,
 //!         "cost": 5537.699388, "repeatable": true, "runs": 20, "median_seconds": 0.0087,
-//!         "min_seconds": 0.0085, "max_seconds": 0.0110, "seconds_per_iteration": 0.00097}
+//!         "min_seconds": 0.0085, "max_seconds": 0.0110, "seconds_per_iteration": 0.00097,
+//!         "steady_seconds_per_iteration": 0.00081, "factorizations": 11}
 //!      ],
 //!      "native_over_ipopt": {"time": 0.26, "time_per_iteration": 0.21}}
 //!   ],
@@ -63,6 +64,8 @@
 //!
 //! Times are in seconds, memory in bytes. `native_over_ipopt` is `null` unless both
 //! solvers ran; `scaling` is `null` if the study was skipped; `seconds_per_iteration`,
+//! `steady_seconds_per_iteration` (from the end of the first iteration to the last, native
+//! only), `factorizations` (KKT factorizations of the first solve, native only),
 //! `peak_heap_bytes` and `peak_rss_delta_bytes` are `null` where they do not exist or could
 //! not be measured. For IPOPT, `peak_heap_bytes` counts only the Rust side (the NLP, its
 //! patterns, the callbacks); `peak_rss_delta_bytes` includes IPOPT's and MUMPS's C
@@ -217,13 +220,34 @@ fn measure(
     let mut first = None;
     let mut repeatable = true;
     let mut watched = None;
+    let mut steady = Vec::with_capacity(repeat);
+    let mut factorizations = None;
     for run in 0..repeat {
         let window = (watch_memory && run == 0).then(|| MemoryWindow::start(heap));
-        let outcome = solve_task(task, &backend, None).map_err(|source| BenchError::Solve {
-            task: task.name.clone(),
-            solver: backend.name(),
-            source,
-        })?;
+        // The time of every iteration record (the native solver's log), for the steady
+        // state, and the factorizations of each step.
+        let mut marks: Vec<std::time::Instant> = Vec::with_capacity(256);
+        let mut factored = 0usize;
+        let mut log = |record: &crate::solver::ipm::IterationRecord| {
+            marks.push(std::time::Instant::now());
+            factored += record.factorizations;
+        };
+        let outcome =
+            solve_task(task, &backend, Some(&mut log)).map_err(|source| BenchError::Solve {
+                task: task.name.clone(),
+                solver: backend.name(),
+                source,
+            })?;
+        // Record 0 is the initial point, record 1 the end of the first iteration.
+        if marks.len() >= 3 {
+            let span = marks[marks.len() - 1]
+                .duration_since(marks[1])
+                .as_secs_f64();
+            steady.push(span / (marks.len() - 2) as f64);
+        }
+        if run == 0 && !marks.is_empty() {
+            factorizations = Some(factored);
+        }
         if let Some(window) = window {
             watched = Some((window.peak_heap_bytes(), window.peak_rss_delta_bytes()));
         }
@@ -256,6 +280,8 @@ fn measure(
             min_seconds,
             max_seconds,
             seconds_per_iteration: (iterations > 0).then(|| median_seconds / iterations as f64),
+            steady_seconds_per_iteration: (!steady.is_empty()).then(|| median(&mut steady)),
+            factorizations,
         },
         watched,
     ))

@@ -18,6 +18,9 @@ fn timing(solver: &str, iterations: usize, median_seconds: f64) -> SolverTiming 
         min_seconds: median_seconds * 0.9,
         max_seconds: median_seconds * 1.2,
         seconds_per_iteration: (iterations > 0).then(|| median_seconds / iterations as f64),
+        steady_seconds_per_iteration: (iterations > 1)
+            .then(|| 0.8 * median_seconds / iterations as f64),
+        factorizations: Some(iterations + 2),
     }
 }
 

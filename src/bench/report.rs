@@ -31,6 +31,17 @@ pub struct SolverTiming {
     pub max_seconds: f64,
     /// `median_seconds / iterations`, s; `None` for a solve without iterations.
     pub seconds_per_iteration: Option<f64>,
+    /// Steady-state time per iteration, s: the median over the timed solves of the wall
+    /// time from the end of the first iteration to the end of the last, over the
+    /// iterations in between (no set-up, no initialization, no first iteration). Native
+    /// solver only (IPOPT reports no per-iteration times through this seam); `None` with
+    /// fewer than two iterations.
+    #[serde(default)]
+    pub steady_seconds_per_iteration: Option<f64>,
+    /// KKT factorizations of the first solve, the inertia correction's retries included
+    /// (native solver only).
+    #[serde(default)]
+    pub factorizations: Option<usize>,
 }
 
 /// Native over IPOPT, from solves of the same run (below 1: the native solver is faster).

@@ -16,6 +16,18 @@ fn ms_per_iteration(timing: &SolverTiming) -> String {
         .map_or_else(|| "-".to_string(), ms)
 }
 
+fn steady_ms(timing: &SolverTiming) -> String {
+    timing
+        .steady_seconds_per_iteration
+        .map_or_else(|| "-".to_string(), ms)
+}
+
+fn factorizations(timing: &SolverTiming) -> String {
+    timing
+        .factorizations
+        .map_or_else(|| "-".to_string(), |f| f.to_string())
+}
+
 fn mib(bytes: Option<u64>) -> String {
     bytes.map_or_else(|| "-".to_string(), |b| format!("{:.2}", b as f64 / MIB))
 }
@@ -68,8 +80,9 @@ fn options_suffix(task: &TaskBench) -> String {
     }
 }
 
-/// The timing table: per task and solver the status, iterations, median solve time, time
-/// per iteration and cost, and the native/IPOPT ratios.
+/// The timing table: per task and solver the status, iterations, KKT factorizations, median
+/// solve time, time per iteration (whole solve / iterations, and the steady state without
+/// set-up and first iteration) and cost, and the native/IPOPT ratios.
 pub fn task_table(report: &BenchReport) -> String {
     let mut out = String::new();
     let _ = writeln!(
@@ -79,21 +92,23 @@ pub fn task_table(report: &BenchReport) -> String {
     );
     let _ = writeln!(
         out,
-        "{:<22} {:<13} {:<17} {:>5} {:>11} {:>9} {:>15}",
-        "task", "solver", "status", "iter", "median ms", "ms/iter", "cost"
+        "{:<22} {:<13} {:<17} {:>5} {:>5} {:>11} {:>9} {:>9} {:>15}",
+        "task", "solver", "status", "iter", "fac", "median ms", "ms/iter", "steady ms", "cost"
     );
     for task in &report.tasks {
         let name = format!("{}{}", task.task, options_suffix(task));
         for (i, timing) in task.solvers.iter().enumerate() {
             let _ = writeln!(
                 out,
-                "{:<22} {:<13} {:<17} {:>5} {:>11} {:>9} {:>15.6}",
+                "{:<22} {:<13} {:<17} {:>5} {:>5} {:>11} {:>9} {:>9} {:>15.6}",
                 if i == 0 { name.as_str() } else { "" },
                 timing.solver,
                 timing.status,
                 iterations(timing),
+                factorizations(timing),
                 ms(timing.median_seconds),
                 ms_per_iteration(timing),
+                steady_ms(timing),
                 timing.cost
             );
         }
@@ -101,8 +116,8 @@ pub fn task_table(report: &BenchReport) -> String {
             let (time, per_iteration) = ratio_cells(ratio);
             let _ = writeln!(
                 out,
-                "{:<22} {:<13} {:<17} {:>5} {:>11} {:>9}",
-                "", "native/ipopt", "", "", time, per_iteration
+                "{:<22} {:<13} {:<17} {:>5} {:>5} {:>11} {:>9}",
+                "", "native/ipopt", "", "", "", time, per_iteration
             );
         }
     }

@@ -1,6 +1,7 @@
 //! The primal-dual iterate of the interior-point method (and, with the same shape, a
 //! search direction).
 
+use super::algebra::inf_norm;
 use super::problem::Layout;
 
 /// Primal-dual point: variables, slacks, constraint multipliers and bound multipliers.
@@ -77,11 +78,6 @@ fn axpy_into(out: &mut [f64], base: &[f64], alpha: f64, dir: &[f64]) {
     for ((o, b), d) in out.iter_mut().zip(base).zip(dir) {
         *o = b + alpha * d;
     }
-}
-
-/// Largest absolute value of a slice (0 for an empty one).
-pub(crate) fn inf_norm(v: &[f64]) -> f64 {
-    v.iter().fold(0.0f64, |a, x| a.max(x.abs()))
 }
 
 /// Sum of absolute values.

@@ -47,17 +47,23 @@
 //! # Ok(()) }
 //! ```
 
+mod algebra;
 mod assembly;
+mod constants;
+mod direction;
 mod error;
 mod filter;
+mod init;
 mod iterate;
 pub mod kkt;
+mod line_search;
 pub mod log;
 pub mod options;
 mod problem;
 mod residuals;
 mod restoration;
 mod solver;
+mod workspace;
 
 pub use error::IpmError;
 pub use log::{IterationRecord, StepKind};

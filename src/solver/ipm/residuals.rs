@@ -1,7 +1,8 @@
 //! Residuals and merit quantities of an iterate: constraint residual c(x, s), gradients of
 //! the Lagrangian, complementarity, IPOPT's optimality errors, and the barrier objective.
 
-use super::iterate::{Iterate, inf_norm};
+use super::algebra::inf_norm;
+use super::iterate::Iterate;
 use super::problem::{Layout, RowKind};
 
 /// IPOPT's κ_d: weight of the damping term for variables bounded on one side only.

@@ -14,12 +14,15 @@
 //! converges to a minimizer of the infeasibility with θ above the constraint tolerance,
 //! the problem is locally infeasible.
 
-use super::iterate::{Iterate, inf_norm};
+use super::algebra::inf_norm;
+use super::constants::*;
+use super::iterate::Iterate;
 use super::kkt::KktSolver;
 use super::log::IterationRecord;
 use super::problem::{Layout, RowKind};
 use super::residuals::barrier_objective;
-use super::solver::{IpmSolver, Outcome, State, WarmStart, constants::*};
+use super::solver::{IpmSolver, Outcome, WarmStart};
+use super::workspace::State;
 use crate::solver::{EvalError, Nlp, SparsityPattern};
 
 /// ρ: weight of the ℓ1 infeasibility.

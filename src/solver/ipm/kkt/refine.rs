@@ -2,6 +2,7 @@
 //! from the pivots, and iterative refinement against the unregularized matrix.
 
 use super::{Inertia, KktPattern};
+use crate::solver::ipm::algebra::inf_norm;
 
 /// Static regularization subtracted from the diagonal of the dual block before factoring.
 pub(crate) const STATIC_DUAL_REGULARIZATION: f64 = 1e-10;
@@ -171,8 +172,4 @@ impl Refinement {
         rhs.copy_from_slice(&self.solution);
         ratio
     }
-}
-
-pub(crate) fn inf_norm(v: &[f64]) -> f64 {
-    v.iter().fold(0.0f64, |a, x| a.max(x.abs()))
 }

@@ -1,0 +1,233 @@
+//! The search direction: the KKT matrix assembled and factored with the inertia
+//! correction of Wächter & Biegler 2006 (Algorithm IC), and the full primal-dual step recovered from the
+//! reduced solve.
+
+use super::algebra::all_finite;
+use super::constants::*;
+use super::kkt::{Inertia, KktSolver};
+use super::problem::RowKind;
+use super::residuals::barrier_gradient;
+use super::solver::IpmSolver;
+use super::workspace::State;
+
+impl<K: KktSolver> IpmSolver<K> {
+    /// Assembles and factors the KKT matrix with IPOPT's inertia correction (Algorithm
+    /// IC), then computes the full search direction into `ws.dir`. Returns δ_w, or `None`
+    /// if no perturbation gives the right inertia (the restoration phase is next).
+    pub(crate) fn direction(&mut self, st: &mut State) -> Option<f64> {
+        let (n, m) = (self.layout.n, self.layout.m);
+        let mu = st.mu;
+        {
+            let layout = &self.layout;
+            let ws = &mut self.ws;
+            // Σ_x and the barrier gradient.
+            ws.sigma_x.fill(0.0);
+            for (k, &j) in layout.x_lower.iter().enumerate() {
+                ws.sigma_x[j] += ws.it.zl[k] / (ws.it.x[j] - layout.x_l[j]);
+            }
+            for (k, &j) in layout.x_upper.iter().enumerate() {
+                ws.sigma_x[j] += ws.it.zu[k] / (layout.x_u[j] - ws.it.x[j]);
+            }
+            ws.d_s.fill(0.0);
+            for (k, &sk) in layout.s_lower.iter().enumerate() {
+                ws.d_s[sk] += ws.it.vl[k] / (ws.it.s[sk] - layout.s_l(sk));
+            }
+            for (k, &sk) in layout.s_upper.iter().enumerate() {
+                ws.d_s[sk] += ws.it.vu[k] / (layout.s_u(sk) - ws.it.s[sk]);
+            }
+            for j in 0..n {
+                ws.phi_x[j] = if layout.fixed[j] { 0.0 } else { ws.grad[j] };
+            }
+            barrier_gradient(layout, &ws.it.x, &ws.it.s, mu, &mut ws.phi_x, &mut ws.phi_s);
+            for j in 0..n {
+                if layout.fixed[j] {
+                    ws.phi_x[j] = 0.0;
+                }
+            }
+            self.asm.load(Some(&ws.hess), &ws.jac);
+        }
+        let expected = expected_inertia(n, m);
+        let mut delta_w = 0.0;
+        let mut delta_c = 0.0;
+        let mut attempt = 0usize;
+        st.factorizations_step = 0;
+        loop {
+            let inertia = self.factor_with(delta_w, delta_c);
+            st.factorizations_step += 1;
+            st.delta_c_step = delta_c;
+            let mut singular = inertia.zero > 0;
+            if inertia == expected {
+                // Solve; an inaccurate solve counts as singular. A constraint-block
+                // perturbation δ_c that the factorization needed is first kept out of the
+                // direction by refining against the matrix without it (the factorization
+                // with δ_c then only preconditions); only where that refinement does not
+                // converge (a truly rank-deficient Jacobian) does the direction keep δ_c.
+                if delta_c > 0.0 && self.set_refinement_shift(delta_c) {
+                    match self.solve_direction(st.mu, false) {
+                        Some(ratio) if ratio <= MAX_RESIDUAL_RATIO => {
+                            if delta_w > 0.0 {
+                                st.delta_w_last = delta_w;
+                            }
+                            return Some(delta_w);
+                        }
+                        _ => {
+                            self.set_refinement_shift(0.0);
+                        }
+                    }
+                }
+                match self.solve_direction(st.mu, false) {
+                    Some(ratio) if ratio <= MAX_RESIDUAL_RATIO => {
+                        if delta_w > 0.0 {
+                            st.delta_w_last = delta_w;
+                        }
+                        return Some(delta_w);
+                    }
+                    _ => singular = true,
+                }
+            }
+            if attempt == 0 {
+                if singular {
+                    delta_c = DELTA_C_BAR * mu.powf(KAPPA_C);
+                }
+                delta_w = if st.delta_w_last == 0.0 {
+                    DELTA_W_FIRST
+                } else {
+                    DELTA_W_MIN.max(KAPPA_W_MINUS * st.delta_w_last)
+                };
+            } else {
+                if singular && delta_c == 0.0 {
+                    delta_c = DELTA_C_BAR * mu.powf(KAPPA_C);
+                }
+                delta_w *= if st.delta_w_last == 0.0 {
+                    KAPPA_W_PLUS_BAR
+                } else {
+                    KAPPA_W_PLUS
+                };
+                if delta_w > DELTA_W_MAX {
+                    return None;
+                }
+            }
+            attempt += 1;
+        }
+    }
+
+    /// Makes the KKT solves refine against the factored matrix plus `delta_c` on every
+    /// constrained row (the matrix without the constraint perturbation δ_c). Returns
+    /// whether the KKT solver took it.
+    fn set_refinement_shift(&mut self, delta_c: f64) -> bool {
+        let layout = &self.layout;
+        let n = layout.n;
+        let shift = &mut self.ws.refine_shift;
+        shift.fill(0.0);
+        for (i, kind) in layout.rows.iter().enumerate() {
+            if *kind != RowKind::Free {
+                shift[n + i] = delta_c;
+            }
+        }
+        self.linear.set_refinement_shift(shift).is_ok()
+    }
+
+    /// Sets the diagonal for (δ_w, δ_c) and factors (which makes the solves refine against
+    /// the factored matrix itself again).
+    fn factor_with(&mut self, delta_w: f64, delta_c: f64) -> Inertia {
+        let layout = &self.layout;
+        let ws = &mut self.ws;
+        for j in 0..layout.n {
+            ws.diag_x[j] = if layout.fixed[j] {
+                1.0
+            } else {
+                ws.sigma_x[j] + delta_w
+            };
+        }
+        for i in 0..layout.m {
+            ws.diag_c[i] = match layout.rows[i] {
+                RowKind::Equality => -delta_c,
+                RowKind::Inequality(k) => {
+                    // D_s = Σ_s + δ_w; the eliminated slack adds −1/D_s.
+                    let d_inv = 1.0 / (ws.d_s[k] + delta_w);
+                    ws.d_s_inv[k] = d_inv;
+                    -(delta_c + d_inv)
+                }
+                RowKind::Free => -1.0,
+            };
+        }
+        let values = self.asm.with_diagonal(&ws.diag_x, &ws.diag_c);
+        match self.linear.factor(values) {
+            Ok(i) => i,
+            Err(_) => Inertia {
+                positive: 0,
+                negative: 0,
+                zero: layout.n + layout.m,
+            },
+        }
+    }
+
+    /// Solves for the search direction with the current factorization. With `soc`, the
+    /// constraint residual is `ws.c_soc` and the result goes to `ws.dir_soc`. Returns the
+    /// relative residual of the linear solve.
+    pub(crate) fn solve_direction(&mut self, mu: f64, soc: bool) -> Option<f64> {
+        let layout = &self.layout;
+        let ws = &mut self.ws;
+        let (n, m) = (layout.n, layout.m);
+        // Jᵀy (ws.jty) is current from `update_residuals`; 1/D_s from `factor_with`.
+        for j in 0..n {
+            ws.rhs[j] = if layout.fixed[j] {
+                0.0
+            } else {
+                -(ws.phi_x[j] + ws.jty[j])
+            };
+        }
+        let c = if soc { &ws.c_soc } else { &ws.c };
+        for (i, (r, &ci)) in ws.rhs[n..].iter_mut().zip(c).enumerate() {
+            *r = match layout.rows[i] {
+                RowKind::Equality => -ci,
+                RowKind::Inequality(k) => -(ci + (ws.phi_s[k] - ws.it.y[i]) * ws.d_s_inv[k]),
+                RowKind::Free => 0.0,
+            };
+        }
+        let ratio = self.linear.solve(&mut ws.rhs).ok()?;
+        if !all_finite(&ws.rhs) {
+            return None;
+        }
+        let dir = if soc { &mut ws.dir_soc } else { &mut ws.dir };
+        dir.x.copy_from_slice(&ws.rhs[..n]);
+        dir.y.copy_from_slice(&ws.rhs[n..]);
+        for i in 0..m {
+            if layout.rows[i] == RowKind::Free {
+                dir.y[i] = -ws.it.y[i];
+            }
+        }
+        for (k, &i) in layout.slack_row.iter().enumerate() {
+            let r_s = ws.phi_s[k] - ws.it.y[i];
+            let d_inv = ws.d_s_inv[k];
+            dir.s[k] = (dir.y[i] - r_s) * d_inv;
+        }
+        let it = &ws.it;
+        for (k, &j) in layout.x_lower.iter().enumerate() {
+            let d = it.x[j] - layout.x_l[j];
+            dir.zl[k] = (mu - it.zl[k] * d - it.zl[k] * dir.x[j]) / d;
+        }
+        for (k, &j) in layout.x_upper.iter().enumerate() {
+            let d = layout.x_u[j] - it.x[j];
+            dir.zu[k] = (mu - it.zu[k] * d + it.zu[k] * dir.x[j]) / d;
+        }
+        for (k, &sk) in layout.s_lower.iter().enumerate() {
+            let d = it.s[sk] - layout.s_l(sk);
+            dir.vl[k] = (mu - it.vl[k] * d - it.vl[k] * dir.s[sk]) / d;
+        }
+        for (k, &sk) in layout.s_upper.iter().enumerate() {
+            let d = layout.s_u(sk) - it.s[sk];
+            dir.vu[k] = (mu - it.vu[k] * d + it.vu[k] * dir.s[sk]) / d;
+        }
+        Some(ratio)
+    }
+}
+
+/// The inertia the reduced KKT matrix must have: n positive, m negative.
+pub(crate) fn expected_inertia(n: usize, m: usize) -> Inertia {
+    Inertia {
+        positive: n,
+        negative: m,
+        zero: 0,
+    }
+}
