@@ -6,7 +6,6 @@ use super::constants::*;
 use super::direction::expected_inertia;
 use super::kkt::KktSolver;
 use super::problem::RowKind;
-use super::residuals::{jac_t_mul, lagrangian_gradients};
 use super::solver::{IpmSolver, WarmStart};
 use crate::solver::{EvalError, Nlp};
 
@@ -98,15 +97,7 @@ impl<K: KktSolver> IpmSolver<K> {
         let ws = &mut self.ws;
         ws.it.y.fill(0.0);
         // lag_x with y = 0: ∇f − z_L + z_U; lag_s with y = 0: −v_L + v_U.
-        jac_t_mul(layout, &ws.jac, &ws.it.y, &mut ws.jty);
-        lagrangian_gradients(
-            layout,
-            &ws.it,
-            &ws.grad,
-            &ws.jty,
-            &mut ws.lag_x,
-            &mut ws.lag_s,
-        );
+        ws.update_lagrangian(layout);
         for j in 0..n {
             ws.diag_x[j] = 1.0;
             ws.rhs[j] = -ws.lag_x[j];

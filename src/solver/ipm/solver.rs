@@ -15,9 +15,7 @@ use super::kkt::{KktSolver, SparseLdl};
 use super::log::{IterationRecord, StepKind};
 use super::options::{IpmOptions, MuStrategy};
 use super::problem::{Layout, RowKind, check_dim};
-use super::residuals::{
-    Errors, bound_violation, complementarity, constraint_residual, jac_t_mul, lagrangian_gradients,
-};
+use super::residuals::{Errors, bound_violation, complementarity, constraint_residual};
 use super::restoration::RestorationBuffers;
 use super::workspace::{State, Workspace};
 use crate::solver::{Nlp, SolveResult, SolveStatus};
@@ -375,15 +373,7 @@ impl<K: KktSolver> IpmSolver<K> {
         let layout = &self.layout;
         let ws = &mut self.ws;
         let theta = constraint_residual(layout, &ws.g, &ws.it.s, &mut ws.c);
-        jac_t_mul(layout, &ws.jac, &ws.it.y, &mut ws.jty);
-        lagrangian_gradients(
-            layout,
-            &ws.it,
-            &ws.grad,
-            &ws.jty,
-            &mut ws.lag_x,
-            &mut ws.lag_s,
-        );
+        ws.update_lagrangian(layout);
         Errors::compute(layout, &ws.it, &ws.lag_x, &ws.lag_s, theta)
     }
 }

@@ -4,6 +4,7 @@
 use super::filter::Filter;
 use super::iterate::Iterate;
 use super::problem::Layout;
+use super::residuals::{jac_t_mul, lagrangian_gradients};
 
 /// All vectors of one solve, allocated once.
 #[derive(Debug, Clone)]
@@ -89,4 +90,20 @@ pub(crate) struct State {
     /// KKT factorizations of the last direction.
     pub factorizations_step: usize,
     pub iter: usize,
+}
+
+impl Workspace {
+    /// Recomputes Jᵀy and the gradients of the Lagrangian (`lag_x`, `lag_s`) at the current
+    /// iterate from its `grad` and `jac`.
+    pub fn update_lagrangian(&mut self, layout: &Layout) {
+        jac_t_mul(layout, &self.jac, &self.it.y, &mut self.jty);
+        lagrangian_gradients(
+            layout,
+            &self.it,
+            &self.grad,
+            &self.jty,
+            &mut self.lag_x,
+            &mut self.lag_s,
+        );
+    }
 }
