@@ -9,6 +9,7 @@ pub mod layout;
 pub mod problem;
 pub mod residuals;
 pub mod scheme;
+mod stages;
 pub mod task;
 pub mod tasks;
 pub mod trajectory;

@@ -18,7 +18,7 @@ use crate::ocp::constraints::{
 use crate::ocp::cost::TrackingCost;
 use crate::ocp::layout::Layout;
 use crate::ocp::{OcpError, Scheme, StepKind, Task, Trajectory};
-use crate::solver::{EvalError, Nlp, SparsityPattern};
+use crate::solver::{EvalError, Nlp, SparsityPattern, StageStructure};
 
 /// A family with its place in the constraint vector and in the value arrays.
 struct Placed {
@@ -376,5 +376,13 @@ impl Nlp for HopperNlp {
                 .hessian_values(x, &y[rows], &mut values[p.hess0..p.hess0 + p.hess_len]);
         }
         Self::check_finite(values, "Hessian entry")
+    }
+
+    fn stage_structure(&self) -> Option<StageStructure> {
+        Some(crate::ocp::stages::stage_structure(
+            &self.layout,
+            self.num_constraints,
+            &self.jacobian,
+        ))
     }
 }

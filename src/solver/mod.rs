@@ -9,5 +9,5 @@ pub mod ipopt;
 pub mod nlp;
 pub mod result;
 
-pub use nlp::{EvalError, Nlp, SparsityPattern};
+pub use nlp::{EvalError, Nlp, SparsityPattern, StageStructure};
 pub use result::{SolveResult, SolveStatus};

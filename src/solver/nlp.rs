@@ -70,6 +70,49 @@ impl SparsityPattern {
     }
 }
 
+/// The time-stage structure of a stage-interleaved NLP (an optimal control problem over
+/// knots): the stage of every variable and of every constraint.
+///
+/// Conventions: stages are numbered `0, 1, …, K − 1` in time order (stage k is knot k of a
+/// transcription); `variable_stage[j]` is the stage of variable `j` (length
+/// [`Nlp::num_variables`]) and `constraint_stage[i]` that of constraint row `i` (length
+/// [`Nlp::num_constraints`]). A constraint that links stage k to stage k + 1 belongs to
+/// stage k (its earlier stage). The structure is useful to a KKT solver when every entry of
+/// the Jacobian and of the Hessian of the Lagrangian couples stages at most one apart: the
+/// KKT matrix is then block tridiagonal over the stages. Nothing here checks that; a solver
+/// that relies on it must (see
+/// [`BlockLdl`](crate::solver::ipm::kkt::BlockLdl)).
+#[derive(Debug, Clone, Default, PartialEq, Eq)]
+pub struct StageStructure {
+    /// Stage index of every variable (length n).
+    pub variable_stage: Vec<usize>,
+    /// Stage index of every constraint row (length m).
+    pub constraint_stage: Vec<usize>,
+}
+
+impl StageStructure {
+    /// Number of stages `K` (one more than the largest stage index; 0 if there is no
+    /// variable and no constraint).
+    pub fn num_stages(&self) -> usize {
+        self.variable_stage
+            .iter()
+            .chain(&self.constraint_stage)
+            .max()
+            .map_or(0, |&s| s + 1)
+    }
+
+    /// The stage of every row of the reduced KKT matrix `[[W, Jᵀ], [J, −D]]` (variables
+    /// first, then constraints): `variable_stage` followed by `constraint_stage`, the form
+    /// [`KktPattern::with_stages`](crate::solver::ipm::kkt::KktPattern::with_stages) takes.
+    pub fn kkt_stages(&self) -> Vec<usize> {
+        self.variable_stage
+            .iter()
+            .chain(&self.constraint_stage)
+            .copied()
+            .collect()
+    }
+}
+
 /// A smooth nonlinear program with exact first and second derivatives.
 ///
 /// All slices passed in have the lengths the dimensions imply: `x` has
@@ -122,4 +165,11 @@ pub trait Nlp {
         y: &[f64],
         values: &mut [f64],
     ) -> Result<(), EvalError>;
+
+    /// The stage of every variable and constraint if the problem is stage-interleaved
+    /// (see [`StageStructure`] for the conventions), for structure-exploiting linear
+    /// algebra. The default is `None`: no structure known.
+    fn stage_structure(&self) -> Option<StageStructure> {
+        None
+    }
 }

@@ -4,7 +4,8 @@
 use super::KktError;
 
 /// Upper-triangular CSC structure of a symmetric matrix with every diagonal entry present,
-/// plus which rows belong to the dual (constraint) block.
+/// plus which rows belong to the dual (constraint) block and, optionally, the time stage
+/// of every row (see [`with_stages`](Self::with_stages)).
 ///
 /// Built once from coordinate entries; the values of a matrix with this structure live in
 /// a plain `[f64]` of length [`nnz`](Self::nnz), slot `k` holding the entry at
@@ -16,6 +17,7 @@ pub struct KktPattern {
     row_idx: Vec<usize>,
     diag_slot: Vec<usize>,
     dual: Vec<bool>,
+    stages: Option<Vec<usize>>,
 }
 
 impl KktPattern {
@@ -109,6 +111,7 @@ impl KktPattern {
                 row_idx,
                 diag_slot,
                 dual,
+                stages: None,
             },
             slots,
         ))
@@ -142,6 +145,33 @@ impl KktPattern {
     /// Whether row `i` belongs to the dual (constraint) block, for every `i`.
     pub fn dual_rows(&self) -> &[bool] {
         &self.dual
+    }
+
+    /// Attaches the time stage of every row: `stages[i]` is the stage of row `i` (length
+    /// [`dim`](Self::dim)), stages numbered `0, 1, …` in time order. For the reduced KKT
+    /// matrix of an NLP these are the variables' stages followed by the constraints' stages
+    /// ([`StageStructure::kkt_stages`](crate::solver::StageStructure::kkt_stages)). Nothing
+    /// is checked here beyond the length; a solver that needs the matrix to be block
+    /// tridiagonal over the stages (every entry coupling stages at most one apart) checks it
+    /// itself ([`BlockLdl`](super::BlockLdl)).
+    ///
+    /// # Errors
+    /// [`KktError::Dimension`] if `stages` does not have `dim` entries.
+    pub fn with_stages(mut self, stages: Vec<usize>) -> Result<Self, KktError> {
+        if stages.len() != self.dim {
+            return Err(KktError::Dimension {
+                what: "row stages",
+                got: stages.len(),
+                expected: self.dim,
+            });
+        }
+        self.stages = Some(stages);
+        Ok(self)
+    }
+
+    /// The stage of every row if [`with_stages`](Self::with_stages) attached them.
+    pub fn stages(&self) -> Option<&[usize]> {
+        self.stages.as_deref()
     }
 
     /// `out = K v` for the symmetric matrix with these values (both triangles applied).
