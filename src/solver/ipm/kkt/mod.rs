@@ -20,12 +20,22 @@
 //! - [`sparse_ldl`]: [`SparseLdl`], an up-looking sparse LDLᵀ whose symbolic work (AMD
 //!   ordering, elimination tree, row patterns of L) is all done once: several times faster
 //!   than faer's on the very sparse KKT matrices of stage-structured problems.
+//! - [`block_ldl`]: [`BlockLdl`], a block LDLᵀ over the time stages of a pattern with
+//!   stages ([`KktPattern::with_stages`]): the block-tridiagonal recursion
+//!   `S_k = A_kk − B_k S_{k−1}⁻¹ B_kᵀ` with every `S_k` factored densely by Bunch–Kaufman
+//!   pivoting.
+//! - [`auto`]: [`AutoKkt`], [`BlockLdl`] when the pattern has a valid stage structure and
+//!   [`SparseLdl`] otherwise.
 
+pub mod auto;
+pub mod block_ldl;
 pub mod faer_ldlt;
 pub mod pattern;
 mod refine;
 pub mod sparse_ldl;
 
+pub use auto::AutoKkt;
+pub use block_ldl::BlockLdl;
 pub use faer_ldlt::{FactorizationKind, FaerLdlt};
 pub use pattern::KktPattern;
 pub use sparse_ldl::SparseLdl;
