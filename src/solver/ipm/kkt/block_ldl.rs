@@ -68,8 +68,6 @@ struct Stage {
     len: usize,
     /// The border's original rows in `Factor::border`.
     border: Range<usize>,
-    /// The stage's entries in `Factor::scatter_src/scatter_dst`.
-    scatter: Range<usize>,
     /// The stage's Schur-complement transfers into the next stage.
     transfer: Range<usize>,
 }
@@ -88,9 +86,8 @@ struct Factor {
     hi: Vec<usize>,
     /// `hi` right after the scatter (the structure of the stage before elimination).
     init_hi: Vec<usize>,
-    /// Slot of the pattern and buffer index of every entry, grouped by stage.
-    scatter_src: Vec<usize>,
-    scatter_dst: Vec<usize>,
+    /// Buffer index of every slot of the pattern.
+    slot_dst: Vec<usize>,
     /// Buffer index pairs of the Schur-complement transfers (border block of stage k into
     /// stage k + 1), grouped by stage.
     transfer_src: Vec<usize>,
@@ -259,7 +256,6 @@ fn order_stage(graph: &mut [Vec<usize>], dual: &[bool]) -> Result<Vec<usize>, Kk
     for (stamp, &row) in rows.iter().enumerate() {
         // Iterative depth-first search for an augmenting path from `row`.
         let mut stack: Vec<(usize, usize)> = vec![(row, 0)];
-        let mut found = false;
         while let Some(&mut (r, ref mut next)) = stack.last_mut() {
             if let Some(&p) = candidates[r].get(*next) {
                 *next += 1;
@@ -276,7 +272,6 @@ fn order_stage(graph: &mut [Vec<usize>], dual: &[bool]) -> Result<Vec<usize>, Kk
                         mate[p] = r;
                         p = previous;
                     }
-                    found = true;
                     break;
                 }
                 stack.push((mate[p], 0));
@@ -284,7 +279,6 @@ fn order_stage(graph: &mut [Vec<usize>], dual: &[bool]) -> Result<Vec<usize>, Kk
                 stack.pop();
             }
         }
-        let _ = found;
     }
     // Compressed graph: one node per matched pair, per unmatched unknown, per border row.
     let total = graph.len();
@@ -470,7 +464,6 @@ impl KktSolver for BlockLdl {
                 base,
                 len: off,
                 border: border0..border0 + r,
-                scatter: 0..0,
                 transfer: 0..0,
             });
             col0 += nn;
@@ -491,8 +484,8 @@ impl KktSolver for BlockLdl {
             init_hi.extend(0..st.n);
             init_hi.extend(std::iter::repeat_n(st.n + st.r - 1, st.r));
         }
-        // Scatter map, grouped by stage.
-        let mut per_stage: Vec<Vec<(usize, usize)>> = vec![Vec::new(); num_stages];
+        // Scatter map.
+        let mut slot_dst = vec![0usize; pattern.nnz()];
         for j in 0..dim {
             for (p, &i) in rows.iter().enumerate().take(ptr[j + 1]).skip(ptr[j]) {
                 let (si, sj) = (stage_of[i], stage_of[j]);
@@ -506,19 +499,8 @@ impl KktSolver for BlockLdl {
                 };
                 let g = stages[s].col0 + col;
                 init_hi[g] = init_hi[g].max(row);
-                per_stage[s].push((p, index(&stages, s, row, col)));
+                slot_dst[p] = index(&stages, s, row, col);
             }
-        }
-        let mut scatter_src = Vec::with_capacity(pattern.nnz());
-        let mut scatter_dst = Vec::with_capacity(pattern.nnz());
-        for (s, list) in per_stage.iter_mut().enumerate() {
-            list.sort_unstable_by_key(|&(_, dst)| dst);
-            let start = scatter_src.len();
-            for &(src, dst) in list.iter() {
-                scatter_src.push(src);
-                scatter_dst.push(dst);
-            }
-            stages[s].scatter = start..scatter_src.len();
         }
         // Schur-complement transfers: border block of stage s into stage s + 1.
         let mut transfer_src = Vec::new();
@@ -560,8 +542,7 @@ impl KktSolver for BlockLdl {
                 col_off,
                 hi: init_hi.clone(),
                 init_hi,
-                scatter_src,
-                scatter_dst,
+                slot_dst,
                 transfer_src,
                 transfer_dst,
                 border,
@@ -600,7 +581,9 @@ impl KktSolver for BlockLdl {
             });
         }
         self.refinement.clear_shift();
-        // Symmetric equilibration S K S, as SparseLdl (the inertia is that of K).
+        // Symmetric equilibration S K S with S = diag(1/√max_j |K_ij|), as SparseLdl does
+        // (the inertia is that of K): scaled once into the refinement's copy, the largest
+        // entry of every scaled row (for the zero-pivot test) and the stage blocks.
         row_max(&self.pattern, values, &mut self.row_max);
         for (s, &r) in self.scale.iter_mut().zip(&self.row_max) {
             *s = if r > 0.0 && r.is_finite() {
@@ -609,17 +592,42 @@ impl KktSolver for BlockLdl {
                 1.0
             };
         }
+        self.f.clear();
+        self.row_max.fill(0.0);
         let (ptr, rows) = (self.pattern.col_ptr(), self.pattern.row_idx());
+        let f = &mut self.f;
+        let mut all = 0.0f64;
         for j in 0..self.pattern.dim() {
             let sj = self.scale[j];
-            for p in ptr[j]..ptr[j + 1] {
-                self.values[p] = values[p] * self.scale[rows[p]] * sj;
+            let mut col = 0.0f64;
+            let range = ptr[j]..ptr[j + 1];
+            for (((&i, &v), out), &dst) in rows[range.clone()]
+                .iter()
+                .zip(&values[range.clone()])
+                .zip(&mut self.values[range.clone()])
+                .zip(&f.slot_dst[range])
+            {
+                let x = v * self.scale[i] * sj;
+                *out = x;
+                f.buf[dst] = x;
+                // Plain comparisons (not f64::max): NaN entries are caught by the pivots.
+                let a = x.abs();
+                if a > self.row_max[i] {
+                    self.row_max[i] = a;
+                }
+                if a > col {
+                    col = a;
+                }
+            }
+            if col > self.row_max[j] {
+                self.row_max[j] = col;
+            }
+            if col > all {
+                all = col;
             }
         }
-        self.max_abs = row_max(&self.pattern, &self.values, &mut self.row_max);
-        let (inertia, ok) = self
-            .f
-            .factor(&self.values, self.pattern.dual_rows(), &self.row_max);
+        self.max_abs = all;
+        let (inertia, ok) = self.f.factor(self.pattern.dual_rows(), &self.row_max);
         self.factored = ok && inertia.zero == 0;
         Ok(inertia)
     }
@@ -753,9 +761,24 @@ impl Block<'_> {
 }
 
 impl Factor {
-    /// Factors the equilibrated matrix `values` stage by stage. Returns the inertia and
-    /// whether the factorization ran to the end (no exactly zero or non-finite pivot).
-    fn factor(&mut self, values: &[f64], dual: &[bool], row_max: &[f64]) -> (Inertia, bool) {
+    /// Clears what the last factorization left in the stage blocks (the rows up to every
+    /// column's bound) and restores the structural bounds, so that the matrix can be
+    /// scattered into them.
+    fn clear(&mut self) {
+        for st in &self.stages {
+            for c in 0..st.n + st.r {
+                let g = st.col0 + c;
+                let start = st.base + self.col_off[g];
+                self.buf[start..start + self.hi[g] - c + 1].fill(0.0);
+                self.hi[g] = self.init_hi[g];
+            }
+        }
+    }
+
+    /// Factors the equilibrated matrix scattered into the stage blocks, stage by stage.
+    /// Returns the inertia and whether the factorization ran to the end (no exactly zero
+    /// or non-finite pivot).
+    fn factor(&mut self, dual: &[bool], row_max: &[f64]) -> (Inertia, bool) {
         let mut inertia = Inertia::default();
         self.perm.copy_from_slice(&self.init_perm);
         self.two.fill(false);
@@ -767,15 +790,6 @@ impl Factor {
             let st = self.stages[k].clone();
             let nn = st.n + st.r;
             let cols = st.col0..st.col0 + nn;
-            // Clear what the last factorization left, restore the structural bounds.
-            for (c, g) in cols.clone().enumerate() {
-                let start = st.base + self.col_off[g];
-                self.buf[start..start + self.hi[g] - c + 1].fill(0.0);
-                self.hi[g] = self.init_hi[g];
-            }
-            for q in st.scatter.clone() {
-                self.buf[self.scatter_dst[q]] = values[self.scatter_src[q]];
-            }
             for p in st.pos0..st.pos0 + st.n {
                 self.buf[self.diag_dst[p]] += self.reg[p];
             }
@@ -903,7 +917,9 @@ fn dot(a: &[f64], b: &[f64]) -> f64 {
 
 /// The sign count of a 2×2 pivot `[[a, b], [b, c]]` of rows `rows` (original indices):
 /// its two eigenvalues counted as pivots of the pair (dual only if both rows are; tiny
-/// relative to the larger of the two rows' maxima).
+/// relative to the larger of the two rows' maxima). The eigenvalue of larger magnitude is
+/// `(a + c)/2 ± √(((a − c)/2)² + b²)` with the sign of `a + c`, the other one the
+/// determinant divided by it (no cancellation when `|a + c| ≫ |det|`).
 fn count_two_by_two(
     inertia: &mut Inertia,
     (a, b, c): (f64, f64, f64),
@@ -913,9 +929,19 @@ fn count_two_by_two(
 ) {
     let mean = 0.5 * (a + c);
     let radius = (0.5 * (a - c)).hypot(b);
+    let big = if mean >= 0.0 {
+        mean + radius
+    } else {
+        mean - radius
+    };
+    let small = if big != 0.0 {
+        (a * c - b * b) / big
+    } else {
+        0.0
+    };
     let is_dual = dual[rows.0] && dual[rows.1];
     let scale = row_max[rows.0].max(row_max[rows.1]);
-    for lambda in [mean - radius, mean + radius] {
+    for lambda in [small, big] {
         count_pivot(inertia, lambda, is_dual, scale);
     }
 }
@@ -1038,18 +1064,87 @@ fn eliminate(
             block.hi[j] = h;
             let len = h - j;
             let start = block.off[j] + 1;
-            let (w, l) = (&mut work.w1[..len], &mut work.l1[..len]);
             let inv = 1.0 / dj;
             for ((a, w), l) in block.a[start..start + len]
                 .iter_mut()
-                .zip(w.iter_mut())
-                .zip(l.iter_mut())
+                .zip(work.w1[..len].iter_mut())
+                .zip(work.l1[..len].iter_mut())
             {
                 *w = *a;
                 *l = *a * inv;
                 *a = *l;
             }
-            for q in 0..len {
+            // Look ahead: bring column j + 1 up to date with this pivot and, if Bunch–Kaufman
+            // takes its diagonal as it stands, eliminate it as well and apply both pivots'
+            // updates in one pass over the rest (rank 2: half the passes over the columns).
+            if j + 1 < n {
+                let j2 = j + 1;
+                let t0 = if len > 0 { work.w1[0] } else { 0.0 };
+                if t0 != 0.0 {
+                    let dst = block.off[j2];
+                    axpy(&mut block.a[dst..dst + len], &work.l1[..len], t0);
+                    *updates += len as u64;
+                    if block.hi[j2] < h {
+                        block.hi[j2] = h;
+                    }
+                }
+                let d2 = block.a[block.off[j2]];
+                let top2 = block.hi[j2].min(n - 1);
+                let s2 = block.off[j2] + 1;
+                let colmax2 = block.a[s2..s2 + top2.saturating_sub(j2)]
+                    .iter()
+                    .fold(0.0f64, |m, v| if v.abs() > m { v.abs() } else { m });
+                if (colmax2 == 0.0 || d2.abs() >= ALPHA * colmax2) && d2 != 0.0 && d2.is_finite() {
+                    d[j2] = d2;
+                    count_pivot(inertia, d2, dual[perm[j2]], row_max[perm[j2]]);
+                    let h2 = block.last_nonzero(j2, 1);
+                    block.hi[j2] = h2;
+                    let len2 = h2 - j2;
+                    let inv2 = 1.0 / d2;
+                    for ((a, w), l) in block.a[s2..s2 + len2]
+                        .iter_mut()
+                        .zip(work.w2[..len2].iter_mut())
+                        .zip(work.l2[..len2].iter_mut())
+                    {
+                        *w = *a;
+                        *l = *a * inv2;
+                        *a = *l;
+                    }
+                    // Both pivots' columns on the common rows j + 2..=big.
+                    let big = h.max(h2).max(j2);
+                    let m = big - j2;
+                    work.w1[len..=m].fill(0.0);
+                    work.l1[len..=m].fill(0.0);
+                    work.w2[len2..m].fill(0.0);
+                    work.l2[len2..m].fill(0.0);
+                    for q in 0..m {
+                        let (t1, t2) = (work.w1[q + 1], work.w2[q]);
+                        if t1 == 0.0 && t2 == 0.0 {
+                            continue;
+                        }
+                        let c = j2 + 1 + q;
+                        let dst = block.off[c];
+                        axpy2(
+                            &mut block.a[dst..dst + m - q],
+                            &work.l1[q + 1..=m],
+                            t1,
+                            &work.l2[q..m],
+                            t2,
+                        );
+                        *updates += 2 * (m - q) as u64;
+                        if block.hi[c] < big {
+                            block.hi[c] = big;
+                        }
+                    }
+                    j += 2;
+                    continue;
+                }
+            }
+            // One pivot: its rank-1 update (column j + 1 already done when it is a stage
+            // column).
+            let first = usize::from(j + 1 < n);
+            let (w, l) = (&work.w1[..len], &work.l1[..len]);
+            for q in first..len {
                 let t = w[q];
                 if t == 0.0 {
                     continue;
