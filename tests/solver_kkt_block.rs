@@ -12,7 +12,7 @@ mod hopper_kkt;
 use hopper::ocp::Scheme;
 use hopper::solver::Nlp;
 use hopper::solver::ipm::kkt::{
-    AutoKkt, BlockLdl, Inertia, KktError, KktPattern, KktSolver, SparseLdl,
+    AutoKkt, BlockLdl, FaerLdlt, Inertia, KktError, KktPattern, KktSolver, SparseLdl,
 };
 use hopper::solver::ipm::{IpmOptions, IpmSolver};
 use hopper_kkt::{kkt_at_initial_point, task_names, task_nlp};
@@ -492,6 +492,32 @@ fn every_builtin_task_is_block_tridiagonal_and_block_ldl_agrees_with_sparse_ldl(
             );
         }
     }
+}
+
+#[test]
+fn block_ldl_pivots_where_a_fixed_order_meets_a_zero_pivot() {
+    // Without δ_w the KKT matrix of the pure-dynamics task under Hermite–Simpson has, in a
+    // fixed pivot order, pivots that the static regularization does not keep from zero;
+    // BlockLdl's 2×2 pivots factor it, with the inertia of faer's differently ordered LDLᵀ.
+    let nlp = task_nlp("dynamics", Scheme::HermiteSimpson);
+    let kkt = kkt_at_initial_point(&nlp, 0.0, 1e-8);
+    let mut block = BlockLdl::new(&kkt.pattern).expect("stage structure");
+    let mut faer = FaerLdlt::new(&kkt.pattern).expect("analysis");
+    let ib = block.factor(&kkt.values).expect("length");
+    let iff = faer.factor(&kkt.values).expect("length");
+    assert_eq!(ib.zero, 0);
+    assert_eq!(ib, iff);
+    assert!(block.two_by_two_pivots() > 0);
+    let b: Vec<f64> = (0..kkt.pattern.dim()).map(|i| (i as f64).cos()).collect();
+    let (mut x, mut y) = (b.clone(), b.clone());
+    assert!(block.solve(&mut x).expect("factored") <= 1e-12);
+    faer.solve(&mut y).expect("factored");
+    let scale = y.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    let diff = x
+        .iter()
+        .zip(&y)
+        .fold(0.0f64, |m, (a, c)| m.max((a - c).abs()));
+    assert!(diff <= 1e-8 * scale, "{diff:e} against |x| {scale:e}");
 }
 
 #[test]

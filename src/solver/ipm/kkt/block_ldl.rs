@@ -23,14 +23,30 @@
 //! border block, which is added into `A_{k+1,k+1}`. The full `S_k⁻¹` is never formed, and
 //! the border rows of the eliminated block are the off-diagonal blocks of the factor L.
 //!
-//! Inside a stage the unknowns are ordered once (approximate minimum degree on the stage's
-//! graph, border last), and the dense kernels skip what stays zero: every column carries an
-//! upper bound of its last nonzero row, the rank-1/rank-2 updates run over contiguous row
-//! ranges up to it only and skip columns whose multiplier is zero, and only those ranges
-//! are cleared before the next factorization. The hopper's stages are very sparse (22
-//! unknowns per knot under implicit Euler, 106 under physical Hermite–Simpson) and this
-//! keeps the work close to that of a sparse factorization while the arithmetic runs on
-//! contiguous slices.
+//! Inside a stage the unknowns are ordered once: every dual row is matched to a primal
+//! neighbour, the pairs are ordered by minimum fill (AMD for large stages) with the border
+//! last, and a pair is placed as its primal followed by its dual, so that the 2×2 pivot a
+//! dual row with a tiny diagonal needs usually sits on consecutive positions. The dense
+//! kernels skip what stays zero: every column carries an upper bound of its last nonzero
+//! row, the rank-1/rank-2 updates run over contiguous row ranges up to it only and skip
+//! columns whose multiplier is zero, a 1×1 pivot whose successor Bunch–Kaufman accepts as
+//! it stands is applied together with it (rank 2), and only those ranges are cleared
+//! before the next factorization.
+//!
+//! Cost. The stage order is a constraint on the elimination: whatever the order inside a
+//! stage, the Schur complement passed on is a dense border block, and the elimination of a
+//! stage couples its unknowns to that border (the Riccati recursion's dense cost-to-go).
+//! Bunch–Kaufman's pivots add to it. On the hopper's KKT matrices this does about twice
+//! the arithmetic of [`SparseLdl`](super::SparseLdl)'s global AMD order under implicit
+//! Euler (≈ 1.8·10⁵ multiply-adds against 0.8·10⁵ for the back-flip: 22 unknowns and 8
+//! border rows per knot, dense after the first few pivots) and about four times under
+//! physical Hermite–Simpson (2.9·10⁶ against 0.8·10⁶: 106 unknowns per knot), and its
+//! factor has about twice as many entries, which the substitutions of every refinement
+//! step pay for. The dense kernels run faster per operation than the sparse ones, but not
+//! by that much: see benches/kkt.rs. What the pivoting buys is robustness: a matrix on
+//! which the static regularization does not keep every pivot of a fixed order away from
+//! zero is factored with 2×2 pivots (the pure-dynamics task under Hermite–Simpson with
+//! δ_w = 0 at its initial point meets an exactly zero pivot in SparseLdl's order).
 //!
 //! What it shares with [`SparseLdl`](super::SparseLdl): it factors the symmetrically
 //! equilibrated `S K S` (`S = diag(1/√max_j |K_ij|)`), adds the same static regularization
@@ -216,15 +232,77 @@ fn amd_order(adj: &[Vec<usize>]) -> Result<Vec<usize>, KktError> {
     Ok(fwd)
 }
 
+/// Stages whose compressed graph has at most this many nodes are ordered by greedy minimum
+/// fill (cubic in the nodes, and a little less fill than AMD on the hopper's stages: 6%
+/// fewer multiply-adds under implicit Euler, 18% under Hermite–Simpson), larger ones by AMD.
+const MIN_FILL_NODES: usize = 256;
+
+/// Greedy minimum-fill order of a small graph: repeatedly the node whose elimination adds
+/// the fewest entries (`weight[a] · weight[b]` for every new edge between neighbours `a`,
+/// `b`; ties by the weighted degree, then the index), the nodes marked `last` after all
+/// others in index order. `order[new] = old`.
+fn min_fill_order(adj: &[Vec<usize>], weight: &[usize], last: &[bool]) -> Vec<usize> {
+    let m = adj.len();
+    let words = m.div_ceil(64);
+    let mut bits = vec![0u64; m * words];
+    for (a, list) in adj.iter().enumerate() {
+        for &b in list {
+            bits[a * words + b / 64] |= 1 << (b % 64);
+        }
+    }
+    let mut alive = vec![true; m];
+    let mut order = Vec::with_capacity(m);
+    loop {
+        let mut best: Option<(usize, usize, usize)> = None;
+        for v in 0..m {
+            if !alive[v] || last[v] {
+                continue;
+            }
+            let nb: Vec<usize> = (0..m)
+                .filter(|&u| alive[u] && u != v && bits[v * words + u / 64] >> (u % 64) & 1 == 1)
+                .collect();
+            let mut fill = 0;
+            for (x, &a) in nb.iter().enumerate() {
+                for &b in &nb[x + 1..] {
+                    if bits[a * words + b / 64] >> (b % 64) & 1 == 0 {
+                        fill += weight[a] * weight[b];
+                    }
+                }
+            }
+            let deg: usize = nb.iter().map(|&u| weight[u]).sum();
+            let key = (fill, deg, v);
+            if best.is_none_or(|b| key < b) {
+                best = Some(key);
+            }
+        }
+        let Some((_, _, v)) = best else { break };
+        let nb: Vec<usize> = (0..m)
+            .filter(|&u| alive[u] && u != v && bits[v * words + u / 64] >> (u % 64) & 1 == 1)
+            .collect();
+        for &a in &nb {
+            for &b in &nb {
+                if a != b {
+                    bits[a * words + b / 64] |= 1 << (b % 64);
+                }
+            }
+        }
+        alive[v] = false;
+        order.push(v);
+    }
+    order.extend((0..m).filter(|&v| alive[v]));
+    order
+}
+
 /// The elimination order of a stage's `n = dual.len()` unknowns (local indices) from the
 /// stage's graph `graph` (its unknowns `0..n`, then the border rows `n..`, which stay last).
 ///
 /// Every dual row is matched, where possible, to a distinct primal neighbour (maximum
 /// bipartite matching by augmenting paths, rows and candidates taken by increasing
-/// degree), each matched pair is ordered as one node by approximate minimum degree, and a
-/// pair is expanded as its primal followed by its dual: the 2×2 pivot that a dual row with
-/// a tiny diagonal needs then sits on consecutive positions, and Bunch–Kaufman rarely has
-/// to interchange distant rows (which would spread the fill).
+/// degree), each matched pair is ordered as one node (by minimum fill, see
+/// [`MIN_FILL_NODES`], or approximate minimum degree), and a pair is expanded as its
+/// primal followed by its dual: the 2×2 pivot that a dual row with a tiny diagonal needs
+/// then sits on consecutive positions, and Bunch–Kaufman rarely has to interchange distant
+/// rows (which would spread the fill).
 fn order_stage(graph: &mut [Vec<usize>], dual: &[bool]) -> Result<Vec<usize>, KktError> {
     const NONE: usize = usize::MAX;
     let n = dual.len();
@@ -313,7 +391,17 @@ fn order_stage(graph: &mut [Vec<usize>], dual: &[bool]) -> Result<Vec<usize>, Kk
         list.dedup();
     }
     let mut order = Vec::with_capacity(n);
-    for g in amd_order(&compressed)? {
+    let groups = if members.len() <= MIN_FILL_NODES {
+        let weight: Vec<usize> = members
+            .iter()
+            .map(|m| m.iter().filter(|&&a| a != NONE).count())
+            .collect();
+        let border: Vec<bool> = members.iter().map(|m| m[0] >= n).collect();
+        min_fill_order(&compressed, &weight, &border)
+    } else {
+        amd_order(&compressed)?
+    };
+    for g in groups {
         for &a in &members[g] {
             if a < n {
                 order.push(a);
@@ -849,10 +937,7 @@ impl Factor {
                 let h = self.hi[st.col0 + j];
                 if tj != 0.0 && h > j {
                     let start = st.base + self.col_off[st.col0 + j] + 1;
-                    let col = &self.buf[start..start + h - j];
-                    for (x, &l) in t[j + 1..=h].iter_mut().zip(col) {
-                        *x -= l * tj;
-                    }
+                    axpy(&mut t[j + 1..=h], &self.buf[start..start + h - j], tj);
                 }
             }
             for (&i, &x) in self.border[st.border.clone()].iter().zip(&t[st.n..]) {
