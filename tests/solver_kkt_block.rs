@@ -363,6 +363,17 @@ fn errors_and_refinement_shift() {
         block.solve(&mut [0.0; 2]),
         Err(KktError::Dimension { .. })
     ));
+    // Non-finite entries give zero eigenvalues, not a panic.
+    for bad in [f64::NAN, f64::INFINITY] {
+        for slot in [0, case.values.len() / 2, case.values.len() - 1] {
+            let mut values = case.values.clone();
+            values[slot] = bad;
+            let inertia = block.factor(&values).expect("length");
+            assert!(inertia.zero > 0, "{bad} at slot {slot}: {inertia:?}");
+            assert_eq!(block.solve(&mut rhs), Err(KktError::NotFactored));
+        }
+    }
+    block.factor(&case.values).expect("length");
     // With a shift the refinement solves (K + diag(shift)) v = rhs, as SparseLdl does.
     let shift: Vec<f64> = (0..case.dim).map(|i| 1e-3 * (1 + i % 3) as f64).collect();
     let mut sparse = SparseLdl::new(&case.pattern).expect("analysis");
