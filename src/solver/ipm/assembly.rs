@@ -45,7 +45,16 @@ impl KktAssembly {
             }
         }
         let dual = (0..n + m).map(|k| k >= n).collect();
-        let (pattern, slots) = KktPattern::from_entries(n + m, &entries, dual)?;
+        let (mut pattern, slots) = KktPattern::from_entries(n + m, &entries, dual)?;
+        if let Some(st) = &layout.stages {
+            let stages = st
+                .variable_stage
+                .iter()
+                .chain(&st.constraint_stage)
+                .copied()
+                .collect();
+            pattern = pattern.with_stages(stages)?;
+        }
         let dummy = pattern.nnz();
         let mut it = slots.into_iter();
         let mut map = |keep: &Vec<bool>| -> Vec<usize> {

@@ -40,6 +40,8 @@ pub(crate) struct Layout {
     pub s_upper: Vec<usize>,
     pub jac: SparsityPattern,
     pub hess: SparsityPattern,
+    /// The problem's stage structure, if it declares one ([`Nlp::stage_structure`]).
+    pub stages: Option<crate::solver::StageStructure>,
 }
 
 impl Layout {
@@ -67,6 +69,9 @@ impl Layout {
             s_upper: Vec::with_capacity(m),
             jac,
             hess,
+            stages: nlp
+                .stage_structure()
+                .filter(|s| s.variable_stage.len() == n && s.constraint_stage.len() == m),
         };
         layout.read_bounds(nlp)?;
         Ok(layout)
