@@ -55,6 +55,7 @@
 //! [`KktSolver::set_refinement_shift`]). Unlike it, it pivots: a structurally zero
 //! diagonal meets a 2×2 pivot rather than only the static regularization.
 
+use std::collections::HashMap;
 use std::ops::Range;
 
 use faer::dyn_stack::{MemBuffer, MemStack};
@@ -66,6 +67,10 @@ use super::{Inertia, KktError, KktPattern, KktSolver};
 
 /// Bunch–Kaufman's pivot threshold (1 + √17)/8, which minimizes the bound on element growth.
 const ALPHA: f64 = 0.640_388_203_202_208;
+
+/// A stage's local graph (adjacency lists of its unknowns and border rows) and dual flags:
+/// what its elimination order depends on.
+type StageShape = (Vec<Vec<usize>>, Vec<bool>);
 
 /// Analysed shape of one stage.
 #[derive(Debug, Clone)]
@@ -244,57 +249,84 @@ const MIN_FILL_NODES: usize = 256;
 fn min_fill_order(adj: &[Vec<usize>], weight: &[usize], last: &[bool]) -> Vec<usize> {
     let m = adj.len();
     let words = m.div_ceil(64);
+    let set = |bits: &mut [u64], i: usize| bits[i / 64] |= 1 << (i % 64);
     let mut bits = vec![0u64; m * words];
     for (a, list) in adj.iter().enumerate() {
         for &b in list {
-            bits[a * words + b / 64] |= 1 << (b % 64);
+            set(&mut bits[a * words..(a + 1) * words], b);
         }
     }
-    let mut alive = vec![true; m];
+    let (mut alive, mut heavy) = (vec![0u64; words], vec![0u64; words]);
+    for (v, &w) in weight.iter().enumerate() {
+        set(&mut alive, v);
+        if w > 1 {
+            set(&mut heavy, v);
+        }
+    }
+    let members = |row: &[u64]| -> Vec<usize> {
+        let mut out = Vec::new();
+        for (w, &word) in row.iter().enumerate() {
+            let mut x = word;
+            while x != 0 {
+                out.push(64 * w + x.trailing_zeros() as usize);
+                x &= x - 1;
+            }
+        }
+        out
+    };
+    // Neighbours of v among the live nodes.
+    let neighbours = |bits: &[u64], alive: &[u64], v: usize| -> Vec<u64> {
+        let mut nb: Vec<u64> = (0..words).map(|w| bits[v * words + w] & alive[w]).collect();
+        nb[v / 64] &= !(1 << (v % 64));
+        nb
+    };
+    let weighted = |row: &[u64], heavy: &[u64]| -> usize {
+        row.iter()
+            .zip(heavy)
+            .map(|(&x, &h)| (x.count_ones() + (x & h).count_ones()) as usize)
+            .sum()
+    };
     let mut order = Vec::with_capacity(m);
+    let mut missing = vec![0u64; words];
     loop {
         let mut best: Option<(usize, usize, usize)> = None;
         for v in 0..m {
-            if !alive[v] || last[v] {
+            if alive[v / 64] >> (v % 64) & 1 == 0 || last[v] {
                 continue;
             }
-            let nb: Vec<usize> = (0..m)
-                .filter(|&u| alive[u] && u != v && bits[v * words + u / 64] >> (u % 64) & 1 == 1)
-                .collect();
+            let nb = neighbours(&bits, &alive, v);
+            // Each missing edge between two neighbours, weighted, counted from both ends.
             let mut fill = 0;
-            for (x, &a) in nb.iter().enumerate() {
-                for &b in &nb[x + 1..] {
-                    if bits[a * words + b / 64] >> (b % 64) & 1 == 0 {
-                        fill += weight[a] * weight[b];
-                    }
+            for a in members(&nb) {
+                for w in 0..words {
+                    missing[w] = nb[w] & !bits[a * words + w];
                 }
+                missing[a / 64] &= !(1 << (a % 64));
+                fill += weight[a] * weighted(&missing, &heavy);
             }
-            let deg: usize = nb.iter().map(|&u| weight[u]).sum();
-            let key = (fill, deg, v);
+            let key = (fill / 2, weighted(&nb, &heavy), v);
             if best.is_none_or(|b| key < b) {
                 best = Some(key);
             }
         }
         let Some((_, _, v)) = best else { break };
-        let nb: Vec<usize> = (0..m)
-            .filter(|&u| alive[u] && u != v && bits[v * words + u / 64] >> (u % 64) & 1 == 1)
-            .collect();
-        for &a in &nb {
-            for &b in &nb {
-                if a != b {
-                    bits[a * words + b / 64] |= 1 << (b % 64);
-                }
+        let nb = neighbours(&bits, &alive, v);
+        for a in members(&nb) {
+            for w in 0..words {
+                bits[a * words + w] |= nb[w];
             }
+            bits[a * words + a / 64] &= !(1 << (a % 64));
         }
-        alive[v] = false;
+        alive[v / 64] &= !(1 << (v % 64));
         order.push(v);
     }
-    order.extend((0..m).filter(|&v| alive[v]));
+    order.extend((0..m).filter(|&v| alive[v / 64] >> (v % 64) & 1 == 1));
     order
 }
 
 /// The elimination order of a stage's `n = dual.len()` unknowns (local indices) from the
-/// stage's graph `graph` (its unknowns `0..n`, then the border rows `n..`, which stay last).
+/// stage's graph `graph` (its unknowns `0..n`, then the border rows `n..`, which stay last;
+/// adjacency lists sorted, without duplicates).
 ///
 /// Every dual row is matched, where possible, to a distinct primal neighbour (maximum
 /// bipartite matching by augmenting paths, rows and candidates taken by increasing
@@ -303,13 +335,9 @@ fn min_fill_order(adj: &[Vec<usize>], weight: &[usize], last: &[bool]) -> Vec<us
 /// primal followed by its dual: the 2×2 pivot that a dual row with a tiny diagonal needs
 /// then sits on consecutive positions, and Bunch–Kaufman rarely has to interchange distant
 /// rows (which would spread the fill).
-fn order_stage(graph: &mut [Vec<usize>], dual: &[bool]) -> Result<Vec<usize>, KktError> {
+fn order_stage(graph: &[Vec<usize>], dual: &[bool]) -> Result<Vec<usize>, KktError> {
     const NONE: usize = usize::MAX;
     let n = dual.len();
-    for list in graph.iter_mut() {
-        list.sort_unstable();
-        list.dedup();
-    }
     let degree = |a: usize| graph[a].len();
     // Maximum matching of dual rows to primal neighbours of the stage (Kuhn).
     let candidates: Vec<Vec<usize>> = (0..n)
@@ -476,6 +504,7 @@ impl KktSolver for BlockLdl {
         let mut local = vec![NONE; dim];
         let mut borders: Vec<Vec<usize>> = Vec::with_capacity(num_stages);
         let mut orders: Vec<Vec<usize>> = Vec::with_capacity(num_stages);
+        let mut known: HashMap<StageShape, Vec<usize>> = HashMap::new();
         for s in 0..num_stages {
             let nodes = &members[s];
             let border: Vec<usize> = members
@@ -512,10 +541,22 @@ impl KktSolver for BlockLdl {
                 }
             }
             let dual_local: Vec<bool> = nodes.iter().map(|&i| pattern.dual_rows()[i]).collect();
-            let order: Vec<usize> = order_stage(&mut graph, &dual_local)?
-                .into_iter()
-                .map(|a| nodes[a])
-                .collect();
+            for list in &mut graph {
+                list.sort_unstable();
+                list.dedup();
+            }
+            // Stages of the same local structure (every interior knot of a phase) share
+            // their order.
+            let key = (graph, dual_local);
+            let local_order = match known.get(&key) {
+                Some(order) => order.clone(),
+                None => {
+                    let order = order_stage(&key.0, &key.1)?;
+                    known.insert(key, order.clone());
+                    order
+                }
+            };
+            let order: Vec<usize> = local_order.into_iter().map(|a| nodes[a]).collect();
             for (p, &i) in order.iter().enumerate() {
                 pos_of[i] = p;
             }
