@@ -22,7 +22,10 @@
 //! - [`kkt`]: the [`KktSolver`](kkt::KktSolver) trait, the KKT sparsity structure, and
 //!   two sparse LDLᵀ solvers with inertia counting: [`SparseLdl`](kkt::SparseLdl) (the
 //!   default; all symbolic work done once) and [`FaerLdlt`](kkt::FaerLdlt) (faer's
-//!   general factorization), selected by [`IpmSolver`]'s type parameter.
+//!   general factorization), selected by [`IpmSolver`]'s type parameter; and, for a
+//!   pattern with the stage structure of an optimal control problem, the block-tridiagonal
+//!   [`BlockLdl`](kkt::BlockLdl) with Bunch–Kaufman pivoting ([`AutoKkt`](kkt::AutoKkt)
+//!   picks it where it applies; the solver's assembly does not attach stages yet).
 //! - `solver`: [`IpmSolver`]: initialization (bound push, least-squares multipliers),
 //!   inertia correction (Algorithm IC), fraction-to-the-boundary rule, filter line search
 //!   with switching condition, Armijo and second-order corrections, monotone barrier
