@@ -25,7 +25,7 @@
 //!   general factorization), selected by [`IpmSolver`]'s type parameter; and, for a
 //!   pattern with the stage structure of an optimal control problem, the block-tridiagonal
 //!   [`BlockLdl`](kkt::BlockLdl) with Bunch–Kaufman pivoting ([`AutoKkt`](kkt::AutoKkt)
-//!   picks it where it applies; the solver's assembly does not attach stages yet).
+//!   picks it where the pattern's stages allow, `IpmSolver<AutoKkt>`).
 //! - `solver`: [`IpmSolver`]: initialization (bound push, least-squares multipliers),
 //!   inertia correction (Algorithm IC), fraction-to-the-boundary rule, filter line search
 //!   with switching condition, Armijo and second-order corrections, monotone barrier
