@@ -58,6 +58,12 @@ pub struct IpmOptions {
     /// Whether the restoration phase may be entered (default true; it is switched off
     /// inside the restoration phase itself).
     pub restoration: bool,
+    /// Whether [`IpmSolver::new`](super::IpmSolver::new) also builds the restoration
+    /// problem's solver, so that no iteration allocates, a first entry into the
+    /// restoration phase included (default false: it is built on the first entry, and a
+    /// problem that never needs it does not pay its memory). For repeated warm-started
+    /// solves (model-predictive control).
+    pub preallocate_restoration: bool,
 }
 
 impl Default for IpmOptions {
@@ -83,6 +89,7 @@ impl Default for IpmOptions {
             warm_start_bound_push: 1e-3,
             warm_start_mult_bound_push: 1e-3,
             restoration: true,
+            preallocate_restoration: false,
         }
     }
 }

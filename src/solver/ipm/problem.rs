@@ -81,23 +81,28 @@ impl Layout {
     /// bounds. The set of fixed variables and the kinds of rows must not change (they
     /// shape the KKT matrix).
     pub fn refresh(&mut self, nlp: &dyn Nlp) -> Result<(), IpmError> {
-        check_dim("num_variables", nlp.num_variables(), self.n)?;
-        check_dim("num_constraints", nlp.num_constraints(), self.m)?;
         if nlp.jacobian_structure() != self.jac {
             return Err(IpmError::StructureChanged { what: "Jacobian" });
         }
         if nlp.hessian_structure() != self.hess {
             return Err(IpmError::StructureChanged { what: "Hessian" });
         }
-        let fixed = self.fixed.clone();
-        let rows = self.rows.clone();
-        self.read_bounds(nlp)?;
-        if fixed != self.fixed {
+        self.refresh_bounds(nlp)
+    }
+
+    /// [`refresh`](Self::refresh) without comparing the derivative structures (which
+    /// allocates): for a problem whose structure is known to be this layout's, such as the
+    /// restoration problem the solver builds itself. Allocates nothing.
+    pub fn refresh_bounds(&mut self, nlp: &dyn Nlp) -> Result<(), IpmError> {
+        check_dim("num_variables", nlp.num_variables(), self.n)?;
+        check_dim("num_constraints", nlp.num_constraints(), self.m)?;
+        let (fixed_changed, rows_changed) = self.read_bounds(nlp)?;
+        if fixed_changed {
             return Err(IpmError::StructureChanged {
                 what: "fixed-variable",
             });
         }
-        if rows != self.rows {
+        if rows_changed {
             return Err(IpmError::StructureChanged {
                 what: "constraint-kind",
             });
@@ -105,7 +110,10 @@ impl Layout {
         Ok(())
     }
 
-    fn read_bounds(&mut self, nlp: &dyn Nlp) -> Result<(), IpmError> {
+    /// Reads the bounds and derives the index lists; returns whether the set of fixed
+    /// variables and whether the kind of any row changed.
+    fn read_bounds(&mut self, nlp: &dyn Nlp) -> Result<(bool, bool), IpmError> {
+        let (mut fixed_changed, mut rows_changed) = (false, false);
         nlp.variable_bounds(&mut self.x_l, &mut self.x_u);
         nlp.constraint_bounds(&mut self.g_l, &mut self.g_u);
         self.x_lower.clear();
@@ -120,6 +128,7 @@ impl Layout {
                     upper: u,
                 });
             }
+            fixed_changed |= self.fixed[j] != (l == u);
             self.fixed[j] = l == u;
             if self.fixed[j] {
                 continue;
@@ -144,7 +153,7 @@ impl Layout {
                     upper: u,
                 });
             }
-            self.rows[i] = if l == u {
+            let kind = if l == u {
                 RowKind::Equality
             } else if l.is_finite() || u.is_finite() {
                 let k = self.slack_row.len();
@@ -159,8 +168,10 @@ impl Layout {
             } else {
                 RowKind::Free
             };
+            rows_changed |= self.rows[i] != kind;
+            self.rows[i] = kind;
         }
-        Ok(())
+        Ok((fixed_changed, rows_changed))
     }
 
     /// Number of slacks (inequality rows).

@@ -14,6 +14,7 @@
 //! converges to a minimizer of the infeasibility with θ above the constraint tolerance,
 //! the problem is locally infeasible.
 
+use super::IpmError;
 use super::algebra::inf_norm;
 use super::constants::*;
 use super::iterate::Iterate;
@@ -164,6 +165,25 @@ impl Nlp for RestorationNlp<'_> {
 }
 
 impl<K: KktSolver> IpmSolver<K> {
+    /// The solver of the restoration problem of `nlp` (restoration switched off inside),
+    /// built ahead of any iteration ([`IpmOptions::preallocate_restoration`]); its bounds
+    /// and options are set again at every entry.
+    ///
+    /// [`IpmOptions::preallocate_restoration`]: super::IpmOptions::preallocate_restoration
+    pub(crate) fn restoration_solver(&self, nlp: &dyn Nlp) -> Result<IpmSolver<K>, IpmError> {
+        let resto_nlp = RestorationNlp {
+            orig: nlp,
+            layout: &self.layout,
+            x_ref: &self.resto_buf.x_ref,
+            dr2: &self.resto_buf.dr2,
+            zeta: 1.0,
+        };
+        let mut options = self.options.clone();
+        options.restoration = false;
+        options.preallocate_restoration = false;
+        IpmSolver::<K>::new(&resto_nlp, options)
+    }
+
     /// Runs the restoration phase from the current iterate. On success the current
     /// iterate is the restored point with f, ∇f, g and J evaluated; otherwise the outcome
     /// to report. The iterations taken are added to `st.iter`.
@@ -248,7 +268,9 @@ impl<K: KktSolver> IpmSolver<K> {
         let Some(inner) = self.resto.as_mut() else {
             return Err(Outcome::NumericalFailure);
         };
-        if inner.set_options(inner_opts).is_err() || inner.layout.refresh(&resto_nlp).is_err() {
+        if inner.set_options(inner_opts).is_err()
+            || inner.layout.refresh_bounds(&resto_nlp).is_err()
+        {
             return Err(Outcome::NumericalFailure);
         }
         let warm = WarmStart {

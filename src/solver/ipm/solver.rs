@@ -59,7 +59,9 @@ pub(crate) enum Outcome {
 ///
 /// Building it analyses the problem's structure and allocates all memory; each
 /// [`solve`](IpmSolver::solve) reuses it. Only entering the restoration phase for the
-/// first time allocates (the restoration problem's own solver, kept for later calls).
+/// first time allocates (the restoration problem's own solver, kept for later calls),
+/// unless [`IpmOptions::preallocate_restoration`] has it built here too: then no iteration
+/// allocates, restoration included.
 #[derive(Debug)]
 pub struct IpmSolver<K: KktSolver = SparseLdl> {
     pub(crate) options: IpmOptions,
@@ -85,7 +87,7 @@ impl<K: KktSolver> IpmSolver<K> {
         let linear = K::new(&asm.pattern)?;
         let ws = Workspace::new(&layout, options.max_iter);
         let resto_buf = RestorationBuffers::new(&layout);
-        Ok(Self {
+        let mut solver = Self {
             options,
             layout,
             asm,
@@ -93,7 +95,11 @@ impl<K: KktSolver> IpmSolver<K> {
             ws,
             resto: None,
             resto_buf,
-        })
+        };
+        if solver.options.restoration && solver.options.preallocate_restoration {
+            solver.resto = Some(Box::new(solver.restoration_solver(nlp)?));
+        }
+        Ok(solver)
     }
 
     /// The structure of the reduced KKT matrix (variables first, then constraints).
