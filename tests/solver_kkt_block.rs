@@ -532,9 +532,21 @@ fn block_ldl_pivots_where_a_fixed_order_meets_a_zero_pivot() {
 }
 
 #[test]
-fn ipm_solver_still_builds_on_a_staged_problem() {
-    // The solver's own assembly carries no stages yet; building it must not break.
+fn ipm_solver_passes_the_problems_stages_to_its_kkt_pattern() {
+    // The solver's assembly carries the NLP's stages (variables', then constraints'), so
+    // that `IpmSolver<AutoKkt>` can take `BlockLdl`.
     let nlp = task_nlp("vertical-hop", Scheme::ImplicitEuler);
     let solver: IpmSolver = IpmSolver::new(&nlp, IpmOptions::default()).expect("valid");
-    assert!(solver.kkt_pattern().stages().is_none());
+    let declared = nlp
+        .stage_structure()
+        .expect("the hopper's NLP declares its stages");
+    assert_eq!(
+        solver.kkt_pattern().stages(),
+        Some(declared.kkt_stages().as_slice())
+    );
+    let staged: IpmSolver<AutoKkt> = IpmSolver::new(&nlp, IpmOptions::default()).expect("valid");
+    assert_eq!(
+        staged.kkt_pattern().stages().map(<[usize]>::len),
+        Some(nlp.num_variables() + nlp.num_constraints())
+    );
 }
