@@ -62,7 +62,7 @@ use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::sparse::SymbolicSparseColMatRef;
 use faer::sparse::linalg::amd;
 
-use super::refine::{Refinement, count_pivot, row_max, static_regularization};
+use super::refine::{Equilibrated, count_pivot, static_regularization};
 use super::{Inertia, KktError, KktPattern, KktSolver};
 
 /// Bunch–Kaufman's pivot threshold (1 + √17)/8, which minimizes the bound on element growth.
@@ -154,12 +154,10 @@ pub struct BlockLdl {
     /// The equilibrated values `S K S` of the last factorization.
     values: Vec<f64>,
     row_max: Vec<f64>,
-    /// The symmetric scaling S of the last factorization.
-    scale: Vec<f64>,
-    /// Work vector of [`KktSolver::set_refinement_shift`].
-    shift_scaled: Vec<f64>,
+    /// The symmetric scaling S of the last factorization, the refinement against `S K S`
+    /// and the solve in the original units.
+    eq: Equilibrated,
     max_abs: f64,
-    refinement: Refinement,
     factored: bool,
 }
 
@@ -693,41 +691,26 @@ impl KktSolver for BlockLdl {
             },
             values: vec![0.0; pattern.nnz()],
             row_max: vec![0.0; dim],
-            scale: vec![1.0; dim],
-            shift_scaled: vec![0.0; dim],
+            eq: Equilibrated::new(dim),
             max_abs: 0.0,
-            refinement: Refinement::new(dim),
             factored: false,
         })
     }
 
     fn factor(&mut self, values: &[f64]) -> Result<Inertia, KktError> {
-        if values.len() != self.pattern.nnz() {
-            return Err(KktError::Dimension {
-                what: "KKT values",
-                got: values.len(),
-                expected: self.pattern.nnz(),
-            });
-        }
-        self.refinement.clear_shift();
         // Symmetric equilibration S K S with S = diag(1/√max_j |K_ij|), as SparseLdl does
         // (the inertia is that of K): scaled once into the refinement's copy, the largest
         // entry of every scaled row (for the zero-pivot test) and the stage blocks.
-        row_max(&self.pattern, values, &mut self.row_max);
-        for (s, &r) in self.scale.iter_mut().zip(&self.row_max) {
-            *s = if r > 0.0 && r.is_finite() {
-                1.0 / r.sqrt()
-            } else {
-                1.0
-            };
-        }
+        self.eq
+            .start_factor(&self.pattern, values, &mut self.row_max)?;
+        let scale = &self.eq.scale;
         self.f.clear();
         self.row_max.fill(0.0);
         let (ptr, rows) = (self.pattern.col_ptr(), self.pattern.row_idx());
         let f = &mut self.f;
         let mut all = 0.0f64;
         for j in 0..self.pattern.dim() {
-            let sj = self.scale[j];
+            let sj = scale[j];
             let mut col = 0.0f64;
             let range = ptr[j]..ptr[j + 1];
             for (((&i, &v), out), &dst) in rows[range.clone()]
@@ -736,7 +719,7 @@ impl KktSolver for BlockLdl {
                 .zip(&mut self.values[range.clone()])
                 .zip(&f.slot_dst[range])
             {
-                let x = v * self.scale[i] * sj;
+                let x = v * scale[i] * sj;
                 *out = x;
                 f.buf[dst] = x;
                 // Plain comparisons (not f64::max): NaN entries are caught by the pivots.
@@ -762,45 +745,19 @@ impl KktSolver for BlockLdl {
     }
 
     fn set_refinement_shift(&mut self, shift: &[f64]) -> Result<(), KktError> {
-        if shift.len() != self.scale.len() {
-            return Err(KktError::Dimension {
-                what: "refinement shift",
-                got: shift.len(),
-                expected: self.scale.len(),
-            });
-        }
-        // The refinement works on S K S: shift its diagonal by S shift S.
-        for ((w, &d), &s) in self.shift_scaled.iter_mut().zip(shift).zip(&self.scale) {
-            *w = d * s * s;
-        }
-        self.refinement.set_shift(&self.shift_scaled)
+        self.eq.set_shift(shift)
     }
 
     fn solve(&mut self, rhs: &mut [f64]) -> Result<f64, KktError> {
-        let dim = self.scale.len();
-        if rhs.len() != dim {
-            return Err(KktError::Dimension {
-                what: "KKT right-hand side",
-                got: rhs.len(),
-                expected: dim,
-            });
-        }
-        if !self.factored {
-            return Err(KktError::NotFactored);
-        }
-        for (r, s) in rhs.iter_mut().zip(&self.scale) {
-            *r *= s;
-        }
         let f = &mut self.f;
-        let ratio =
-            self.refinement
-                .solve(&self.pattern, &self.values, self.max_abs, rhs, &mut |v| {
-                    f.backsolve(v)
-                });
-        for (r, s) in rhs.iter_mut().zip(&self.scale) {
-            *r *= s;
-        }
-        Ok(ratio)
+        self.eq.solve(
+            &self.pattern,
+            &self.values,
+            self.max_abs,
+            self.factored,
+            rhs,
+            &mut |v| f.backsolve(v),
+        )
     }
 }
 

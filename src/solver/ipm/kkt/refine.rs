@@ -1,7 +1,7 @@
 //! What every direct KKT solver here shares: the static regularization, the inertia count
 //! from the pivots, and iterative refinement against the unregularized matrix.
 
-use super::{Inertia, KktPattern};
+use super::{Inertia, KktError, KktPattern};
 use crate::solver::ipm::algebra::inf_norm;
 
 /// Static regularization subtracted from the diagonal of the dual block before factoring.
@@ -104,9 +104,9 @@ impl Refinement {
     }
 
     /// Sets the diagonal shift of the matrix refined against.
-    pub fn set_shift(&mut self, shift: &[f64]) -> Result<(), super::KktError> {
+    pub fn set_shift(&mut self, shift: &[f64]) -> Result<(), KktError> {
         if shift.len() != self.shift.len() {
-            return Err(super::KktError::Dimension {
+            return Err(KktError::Dimension {
                 what: "refinement shift",
                 got: shift.len(),
                 expected: self.shift.len(),
@@ -171,5 +171,107 @@ impl Refinement {
         }
         rhs.copy_from_slice(&self.solution);
         ratio
+    }
+}
+
+/// What the equilibrating KKT solvers ([`SparseLdl`](super::SparseLdl),
+/// [`BlockLdl`](super::BlockLdl)) share around their factorizations: the symmetric scaling
+/// `S = diag(1/√max_j |K_ij|)` of the matrix they factor (`S K S`), the refinement against
+/// it, and the solve in the original units. All memory is allocated in [`new`](Self::new).
+#[derive(Debug, Clone)]
+pub(crate) struct Equilibrated {
+    /// S, one entry per row.
+    pub scale: Vec<f64>,
+    /// Work vector of [`set_shift`](Self::set_shift).
+    shift_scaled: Vec<f64>,
+    refinement: Refinement,
+}
+
+impl Equilibrated {
+    pub fn new(dim: usize) -> Self {
+        Self {
+            scale: vec![1.0; dim],
+            shift_scaled: vec![0.0; dim],
+            refinement: Refinement::new(dim),
+        }
+    }
+
+    /// Checks the length of a matrix's `values`, clears the refinement shift and sets S
+    /// from the largest entry of every row of the matrix (into `row_max`, which the caller
+    /// may reuse afterwards).
+    pub fn start_factor(
+        &mut self,
+        pattern: &KktPattern,
+        values: &[f64],
+        row_max_buf: &mut [f64],
+    ) -> Result<(), KktError> {
+        if values.len() != pattern.nnz() {
+            return Err(KktError::Dimension {
+                what: "KKT values",
+                got: values.len(),
+                expected: pattern.nnz(),
+            });
+        }
+        self.refinement.clear_shift();
+        row_max(pattern, values, row_max_buf);
+        for (s, &r) in self.scale.iter_mut().zip(row_max_buf.iter()) {
+            *s = if r > 0.0 && r.is_finite() {
+                1.0 / r.sqrt()
+            } else {
+                1.0
+            };
+        }
+        Ok(())
+    }
+
+    /// [`KktSolver::set_refinement_shift`](super::KktSolver::set_refinement_shift) for a
+    /// solver that refines on `S K S`: the shift becomes `S shift S`.
+    pub fn set_shift(&mut self, shift: &[f64]) -> Result<(), KktError> {
+        if shift.len() != self.scale.len() {
+            return Err(KktError::Dimension {
+                what: "refinement shift",
+                got: shift.len(),
+                expected: self.scale.len(),
+            });
+        }
+        for ((w, &d), &s) in self.shift_scaled.iter_mut().zip(shift).zip(&self.scale) {
+            *w = d * s * s;
+        }
+        self.refinement.set_shift(&self.shift_scaled)
+    }
+
+    /// [`KktSolver::solve`](super::KktSolver::solve) in the original units: checks the
+    /// right-hand side and that a factorization exists (`factored`), scales by S, refines
+    /// against the scaled matrix `scaled_values` (largest entry `max_abs`) with
+    /// `backsolve`, and scales back. Returns the refinement's residual ratio.
+    pub fn solve(
+        &mut self,
+        pattern: &KktPattern,
+        scaled_values: &[f64],
+        max_abs: f64,
+        factored: bool,
+        rhs: &mut [f64],
+        backsolve: &mut dyn FnMut(&mut [f64]),
+    ) -> Result<f64, KktError> {
+        if rhs.len() != self.scale.len() {
+            return Err(KktError::Dimension {
+                what: "KKT right-hand side",
+                got: rhs.len(),
+                expected: self.scale.len(),
+            });
+        }
+        if !factored {
+            return Err(KktError::NotFactored);
+        }
+        for (r, s) in rhs.iter_mut().zip(&self.scale) {
+            *r *= s;
+        }
+        let ratio = self
+            .refinement
+            .solve(pattern, scaled_values, max_abs, rhs, backsolve);
+        for (r, s) in rhs.iter_mut().zip(&self.scale) {
+            *r *= s;
+        }
+        Ok(ratio)
     }
 }

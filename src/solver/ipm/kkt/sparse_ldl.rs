@@ -16,7 +16,7 @@ use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::sparse::SymbolicSparseColMatRef;
 use faer::sparse::linalg::amd;
 
-use super::refine::{Refinement, count_pivot, row_max, static_regularization};
+use super::refine::{Equilibrated, count_pivot, row_max, static_regularization};
 use super::{Inertia, KktError, KktPattern, KktSolver};
 
 /// The numeric factor and what its substitutions need.
@@ -54,12 +54,10 @@ pub struct SparseLdl {
     x: Vec<f64>,
     values: Vec<f64>,
     row_max: Vec<f64>,
-    /// The symmetric scaling S of the last factorization (S K S is what is factored).
-    scale: Vec<f64>,
-    /// Work vector of [`KktSolver::set_refinement_shift`].
-    shift_scaled: Vec<f64>,
+    /// The symmetric scaling S of the last factorization (S K S is what is factored), the
+    /// refinement against it and the solve in the original units.
+    eq: Equilibrated,
     max_abs: f64,
-    refinement: Refinement,
     factored: bool,
 }
 
@@ -245,39 +243,24 @@ impl KktSolver for SparseLdl {
             x: vec![0.0; n],
             values: vec![0.0; pattern.nnz()],
             row_max: vec![0.0; n],
-            scale: vec![1.0; n],
-            shift_scaled: vec![0.0; n],
+            eq: Equilibrated::new(n),
             max_abs: 0.0,
-            refinement: Refinement::new(n),
             factored: false,
         })
     }
 
     fn factor(&mut self, values: &[f64]) -> Result<Inertia, KktError> {
-        if values.len() != self.pattern.nnz() {
-            return Err(KktError::Dimension {
-                what: "KKT values",
-                got: values.len(),
-                expected: self.pattern.nnz(),
-            });
-        }
-        self.refinement.clear_shift();
         // Symmetric equilibration S K S with S = diag(1/√max_j |K_ij|): every row's largest
         // entry becomes 1, so that the barrier terms (up to 1/μ) do not set the scale of the
         // whole solve and a small constraint residual is resolved in its own units. The
         // inertia of S K S is that of K (Sylvester).
-        row_max(&self.pattern, values, &mut self.row_max);
-        for (s, &r) in self.scale.iter_mut().zip(&self.row_max) {
-            *s = if r > 0.0 && r.is_finite() {
-                1.0 / r.sqrt()
-            } else {
-                1.0
-            };
-        }
+        self.eq
+            .start_factor(&self.pattern, values, &mut self.row_max)?;
+        let scale = &self.eq.scale;
         let (ptr, rows) = (self.pattern.col_ptr(), self.pattern.row_idx());
         for j in 0..self.pattern.dim() {
             for p in ptr[j]..ptr[j + 1] {
-                self.values[p] = values[p] * self.scale[rows[p]] * self.scale[j];
+                self.values[p] = values[p] * scale[rows[p]] * scale[j];
             }
         }
         self.max_abs = row_max(&self.pattern, &self.values, &mut self.row_max);
@@ -322,44 +305,18 @@ impl KktSolver for SparseLdl {
     }
 
     fn set_refinement_shift(&mut self, shift: &[f64]) -> Result<(), KktError> {
-        if shift.len() != self.scale.len() {
-            return Err(KktError::Dimension {
-                what: "refinement shift",
-                got: shift.len(),
-                expected: self.scale.len(),
-            });
-        }
-        // The refinement works on S K S: shift its diagonal by S shift S.
-        for ((w, &d), &s) in self.shift_scaled.iter_mut().zip(shift).zip(&self.scale) {
-            *w = d * s * s;
-        }
-        self.refinement.set_shift(&self.shift_scaled)
+        self.eq.set_shift(shift)
     }
 
     fn solve(&mut self, rhs: &mut [f64]) -> Result<f64, KktError> {
-        let dim = self.f.d.len();
-        if rhs.len() != dim {
-            return Err(KktError::Dimension {
-                what: "KKT right-hand side",
-                got: rhs.len(),
-                expected: dim,
-            });
-        }
-        if !self.factored {
-            return Err(KktError::NotFactored);
-        }
-        for (r, s) in rhs.iter_mut().zip(&self.scale) {
-            *r *= s;
-        }
         let f = &mut self.f;
-        let ratio =
-            self.refinement
-                .solve(&self.pattern, &self.values, self.max_abs, rhs, &mut |v| {
-                    f.backsolve(v)
-                });
-        for (r, s) in rhs.iter_mut().zip(&self.scale) {
-            *r *= s;
-        }
-        Ok(ratio)
+        self.eq.solve(
+            &self.pattern,
+            &self.values,
+            self.max_abs,
+            self.factored,
+            rhs,
+            &mut |v| f.backsolve(v),
+        )
     }
 }
