@@ -6,19 +6,9 @@ use hopper::solver::ipm::kkt::{
 };
 use nalgebra::{DMatrix, DVector, SymmetricEigen};
 
-struct Lcg(u64);
-impl Lcg {
-    fn next(&mut self) -> f64 {
-        self.0 = self
-            .0
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        ((self.0 >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
-    }
-    fn below(&mut self, k: usize) -> usize {
-        (((self.next() + 1.0) * 0.5) * k as f64) as usize % k
-    }
-}
+#[path = "rng_support/lcg.rs"]
+mod lcg;
+use lcg::Lcg;
 
 /// A random KKT-shaped matrix [H Jᵀ; J −D]: sparse symmetric H (indefinite when
 /// `shift < 0`), sparse J, D ≥ 0 diagonal. Returns coordinate entries (duplicates

@@ -19,28 +19,9 @@ use hopper_kkt::{kkt_at_initial_point, task_names, task_nlp};
 use nalgebra::{DMatrix, DVector, SymmetricEigen};
 use proptest::prelude::*;
 
-/// A small deterministic generator for the values of a case (proptest draws its seed).
-struct Lcg(u64);
-
-impl Lcg {
-    /// Uniform in [−1, 1).
-    fn next(&mut self) -> f64 {
-        self.0 = self
-            .0
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        ((self.0 >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
-    }
-
-    /// Uniform in [0, 1).
-    fn unit(&mut self) -> f64 {
-        0.5 * (self.next() + 1.0)
-    }
-
-    fn below(&mut self, k: usize) -> usize {
-        ((self.unit() * k as f64) as usize).min(k - 1)
-    }
-}
+#[path = "rng_support/lcg.rs"]
+mod lcg;
+use lcg::Lcg;
 
 /// How a random case is made singular (or not).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

@@ -6,6 +6,10 @@ use hopper::solver::ipm::{IpmError, IpmOptions, IpmSolver, IterationRecord, Warm
 use hopper::solver::{EvalError, Nlp, SolveResult, SolveStatus, SparsityPattern};
 use nalgebra::{DMatrix, DVector};
 
+#[path = "rng_support/lcg.rs"]
+mod lcg;
+use lcg::Lcg;
+
 type ScalarFn = dyn Fn(&[f64]) -> f64;
 type VectorFn = dyn Fn(&[f64], &mut [f64]);
 type HessianFn = dyn Fn(&[f64], f64, &[f64], &mut [f64]);
@@ -115,18 +119,6 @@ fn solve_logged(nlp: &dyn Nlp, options: IpmOptions) -> (SolveResult, Vec<Iterati
         println!("status {}", result.status);
     }
     (result, log)
-}
-
-/// Deterministic pseudo-random numbers in [-1, 1).
-struct Lcg(u64);
-impl Lcg {
-    fn next(&mut self) -> f64 {
-        self.0 = self
-            .0
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        ((self.0 >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
-    }
 }
 
 /// The data of an equality-constrained QP.
