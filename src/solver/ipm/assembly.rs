@@ -3,6 +3,7 @@
 
 use super::kkt::{KktError, KktPattern};
 use super::problem::{Layout, RowKind};
+use crate::solver::StageStructure;
 
 /// The KKT structure of one problem and the scatter maps into its value slots.
 ///
@@ -22,10 +23,12 @@ pub(crate) struct KktAssembly {
 
 impl KktAssembly {
     /// Builds the structure for `layout` (allocates; called once per problem structure).
+    /// The KKT pattern carries the problem's `stages` (variables' then constraints') when
+    /// it declares them with the right lengths; a structure of other lengths is ignored.
     ///
     /// # Errors
     /// Only if the layout's structures were not validated (a bug).
-    pub fn new(layout: &Layout) -> Result<Self, KktError> {
+    pub fn new(layout: &Layout, stages: Option<StageStructure>) -> Result<Self, KktError> {
         let (n, m) = (layout.n, layout.m);
         let mut entries = Vec::with_capacity(layout.hess.len() + layout.jac.len());
         let mut hess_keep = Vec::with_capacity(layout.hess.len());
@@ -46,14 +49,10 @@ impl KktAssembly {
         }
         let dual = (0..n + m).map(|k| k >= n).collect();
         let (mut pattern, slots) = KktPattern::from_entries(n + m, &entries, dual)?;
-        if let Some(st) = &layout.stages {
-            let stages = st
-                .variable_stage
-                .iter()
-                .chain(&st.constraint_stage)
-                .copied()
-                .collect();
-            pattern = pattern.with_stages(stages)?;
+        if let Some(st) =
+            stages.filter(|s| s.variable_stage.len() == n && s.constraint_stage.len() == m)
+        {
+            pattern = pattern.with_stages(st.kkt_stages())?;
         }
         let dummy = pattern.nnz();
         let mut it = slots.into_iter();

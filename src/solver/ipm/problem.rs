@@ -40,8 +40,6 @@ pub(crate) struct Layout {
     pub s_upper: Vec<usize>,
     pub jac: SparsityPattern,
     pub hess: SparsityPattern,
-    /// The problem's stage structure, if it declares one ([`Nlp::stage_structure`]).
-    pub stages: Option<crate::solver::StageStructure>,
 }
 
 impl Layout {
@@ -69,9 +67,6 @@ impl Layout {
             s_upper: Vec::with_capacity(m),
             jac,
             hess,
-            stages: nlp
-                .stage_structure()
-                .filter(|s| s.variable_stage.len() == n && s.constraint_stage.len() == m),
         };
         layout.read_bounds(nlp)?;
         Ok(layout)
@@ -81,6 +76,7 @@ impl Layout {
     /// bounds. The set of fixed variables and the kinds of rows must not change (they
     /// shape the KKT matrix).
     pub fn refresh(&mut self, nlp: &dyn Nlp) -> Result<(), IpmError> {
+        self.check_dims(nlp)?;
         if nlp.jacobian_structure() != self.jac {
             return Err(IpmError::StructureChanged { what: "Jacobian" });
         }
@@ -94,8 +90,7 @@ impl Layout {
     /// allocates): for a problem whose structure is known to be this layout's, such as the
     /// restoration problem the solver builds itself. Allocates nothing.
     pub fn refresh_bounds(&mut self, nlp: &dyn Nlp) -> Result<(), IpmError> {
-        check_dim("num_variables", nlp.num_variables(), self.n)?;
-        check_dim("num_constraints", nlp.num_constraints(), self.m)?;
+        self.check_dims(nlp)?;
         let (fixed_changed, rows_changed) = self.read_bounds(nlp)?;
         if fixed_changed {
             return Err(IpmError::StructureChanged {
@@ -108,6 +103,11 @@ impl Layout {
             });
         }
         Ok(())
+    }
+
+    fn check_dims(&self, nlp: &dyn Nlp) -> Result<(), IpmError> {
+        check_dim("num_variables", nlp.num_variables(), self.n)?;
+        check_dim("num_constraints", nlp.num_constraints(), self.m)
     }
 
     /// Reads the bounds and derives the index lists; returns whether the set of fixed

@@ -83,7 +83,7 @@ impl<K: KktSolver> IpmSolver<K> {
     pub fn new(nlp: &dyn Nlp, options: IpmOptions) -> Result<Self, IpmError> {
         options.validate()?;
         let layout = Layout::new(nlp)?;
-        let asm = KktAssembly::new(&layout)?;
+        let asm = KktAssembly::new(&layout, nlp.stage_structure())?;
         let linear = K::new(&asm.pattern)?;
         let ws = Workspace::new(&layout, options.max_iter);
         let resto_buf = RestorationBuffers::new(&layout);
