@@ -166,8 +166,9 @@ impl Nlp for RestorationNlp<'_> {
 
 impl<K: KktSolver> IpmSolver<K> {
     /// The solver of the restoration problem of `nlp` (restoration switched off inside),
-    /// built ahead of any iteration ([`IpmOptions::preallocate_restoration`]); its bounds
-    /// and options are set again at every entry.
+    /// built on the first entry into the restoration phase or ahead of any iteration
+    /// ([`IpmOptions::preallocate_restoration`]); its bounds and options are set again at
+    /// every entry.
     ///
     /// [`IpmOptions::preallocate_restoration`]: super::IpmOptions::preallocate_restoration
     pub(crate) fn restoration_solver(&self, nlp: &dyn Nlp) -> Result<IpmSolver<K>, IpmError> {
@@ -243,6 +244,12 @@ impl<K: KktSolver> IpmSolver<K> {
         inner_opts.max_iter = self.options.max_iter - st.iter;
         inner_opts.warm_start_bound_push = 1e-12;
         inner_opts.warm_start_mult_bound_push = 1e-12;
+        if self.resto.is_none() {
+            match self.restoration_solver(nlp) {
+                Ok(s) => self.resto = Some(Box::new(s)),
+                Err(_) => return Err(Outcome::NumericalFailure),
+            }
+        }
         let RestorationBuffers {
             x_ref,
             dr2,
@@ -259,12 +266,6 @@ impl<K: KktSolver> IpmSolver<K> {
             dr2,
             zeta: mu.sqrt(),
         };
-        if self.resto.is_none() {
-            match IpmSolver::<K>::new(&resto_nlp, inner_opts.clone()) {
-                Ok(s) => self.resto = Some(Box::new(s)),
-                Err(_) => return Err(Outcome::NumericalFailure),
-            }
-        }
         let Some(inner) = self.resto.as_mut() else {
             return Err(Outcome::NumericalFailure);
         };
