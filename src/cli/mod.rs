@@ -8,12 +8,14 @@ mod replay;
 mod report;
 mod simulate;
 mod solve;
+mod task;
 mod tasks;
 mod verify;
 
 use std::path::PathBuf;
 use std::process::ExitCode;
 
+use anyhow::Context;
 use clap::{Parser, Subcommand};
 
 /// Plans hops and flips for a planar two-link robot leg by trajectory optimization.
@@ -34,6 +36,14 @@ pub struct Cli {
 pub enum Command {
     /// List the built-in tasks.
     Tasks,
+    /// Task files (PROBLEM.md §8): print a built-in task as one, check one.
+    ///
+    /// A task file (TOML, format hopper-task/1) defines a task that is not built in: the
+    /// leg's parameters and time step, the actuation and scheme, a schedule of any number
+    /// of stance and flight phases (each flight with its apex, distance and rotation),
+    /// x_init, weights, the physical options, and whether there is a goal. `hopper solve`,
+    /// `simulate` and `report --tasks` take a task file wherever they take a task name.
+    Task(task::TaskArgs),
     /// Solve a task (or `all`) by trajectory optimization and write its solution file.
     Solve(solve::SolveArgs),
     /// Simulate a task with zero controls, or replay the controls of a solution file.
@@ -79,6 +89,27 @@ pub enum Command {
     Report(report::ReportArgs),
 }
 
+/// The task `spec` names (a built-in name or a `.toml` task file), stretched by `stretch`
+/// (1: as it is) and with the physical-leg flags applied.
+pub fn task_from(
+    spec: &str,
+    stretch: usize,
+    physics: &physics::PhysicsArgs,
+) -> anyhow::Result<hopper::ocp::Task> {
+    let mut def = hopper::ocp::task_file::resolve(spec)?;
+    if stretch > 1 {
+        if !def.has_flight() {
+            anyhow::bail!(
+                "cannot stretch `{spec}`: --stretch applies to tasks with a flight phase (the hops and flips)"
+            );
+        }
+        def = def.stretched_named(stretch);
+    }
+    let mut task = def.task().with_context(|| format!("task `{spec}`"))?;
+    physics.apply(&mut task)?;
+    Ok(task)
+}
+
 /// Where results go by default.
 pub fn default_out() -> PathBuf {
     PathBuf::from("out")
@@ -89,6 +120,7 @@ pub fn main() -> ExitCode {
     let cli = Cli::parse();
     let outcome = match cli.command {
         Command::Tasks => tasks::run(),
+        Command::Task(args) => task::run(&args),
         Command::Solve(args) => solve::run(&args),
         Command::Simulate(args) => simulate::run(&args),
         Command::Verify(args) => verify::run(&args),

@@ -6,7 +6,7 @@ use std::process::ExitCode;
 use anyhow::Context;
 use clap::{Args, Parser};
 use hopper::ocp::Task;
-use hopper::ocp::tasks::{BUILTIN_TASKS, PHYSICAL_TASKS, builtin};
+use hopper::ocp::tasks::{BUILTIN_TASKS, PHYSICAL_TASKS};
 use hopper::pipeline::Backend;
 use hopper::report::{TaskSummary, solve_and_report};
 
@@ -32,6 +32,10 @@ pub struct ReportArgs {
     /// Iteration limit of each solve.
     #[arg(long, value_name = "N", default_value_t = 3000)]
     pub max_iter: usize,
+    /// Tasks to report, comma-separated: built-in names and task files (`.toml`) [default:
+    /// the five paper tasks and the four physical ones].
+    #[arg(long, value_name = "TASKS", value_delimiter = ',')]
+    pub tasks: Vec<String>,
 }
 
 /// `out/report`: under the directory where `hopper solve` writes by default.
@@ -41,16 +45,27 @@ pub fn default_report_dir() -> PathBuf {
 
 impl ReportArgs {
     fn tasks(&self) -> anyhow::Result<Vec<Task>> {
-        BUILTIN_TASKS
-            .iter()
-            .chain(&PHYSICAL_TASKS)
-            .map(|&name| {
-                let mut task =
-                    builtin(name).with_context(|| format!("built-in task `{name}` is missing"))?;
-                self.physics.apply(&mut task)?;
-                Ok(task)
-            })
-            .collect()
+        let specs: Vec<&str> = if self.tasks.is_empty() {
+            BUILTIN_TASKS
+                .iter()
+                .chain(&PHYSICAL_TASKS)
+                .copied()
+                .collect()
+        } else {
+            self.tasks.iter().map(String::as_str).collect()
+        };
+        let tasks: Vec<Task> = specs
+            .into_iter()
+            .map(|spec| super::task_from(spec, 1, &self.physics))
+            .collect::<anyhow::Result<_>>()?;
+        let mut seen = std::collections::BTreeSet::new();
+        if let Some(t) = tasks.iter().find(|t| !seen.insert(t.name.as_str())) {
+            anyhow::bail!(
+                "--tasks: two tasks are named `{}` (each writes DIR/NAME/); rename one",
+                t.name
+            );
+        }
+        Ok(tasks)
     }
 
     /// The command line that reproduces this report.
@@ -58,6 +73,9 @@ impl ReportArgs {
         let mut cmd = format!("hopper report --out {}", self.out.display());
         if self.solver == SolverChoice::Ipopt {
             cmd.push_str(" --solver ipopt");
+        }
+        if !self.tasks.is_empty() {
+            cmd.push_str(&format!(" --tasks {}", self.tasks.join(",")));
         }
         cmd.push_str(&self.physics.command_line());
         if self.max_iter != 3000 {

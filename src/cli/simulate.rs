@@ -7,14 +7,13 @@ use anyhow::{Context, bail};
 use clap::Args;
 use hopper::io::SolutionFile;
 use hopper::model::Control;
-use hopper::ocp::tasks;
 use hopper::pipeline::{Simulation, replay, simulate_task};
 
 /// Simulate a task (zero controls) or replay a solution file's controls.
 #[derive(Debug, Args)]
 pub struct SimulateArgs {
-    /// Built-in task to roll out with zero controls from its initial state (see
-    /// `hopper tasks`); `dynamics` is the paper's pure-dynamics experiment.
+    /// Built-in task (see `hopper task list`) or task file (`.toml`) to roll out with zero
+    /// controls from its initial state; `dynamics` is the paper's pure-dynamics experiment.
     #[arg(required_unless_present = "controls", conflicts_with = "controls")]
     pub task: Option<String>,
     /// Replay the controls and modes of this solution file (hopper-solution/1 JSON) from its
@@ -34,9 +33,7 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<ExitCode> {
             replay(&file).with_context(|| format!("replaying {}", path.display()))?
         }
         (Some(name), None) => {
-            let Some(task) = tasks::builtin(name) else {
-                bail!("unknown task `{name}`; `hopper tasks` lists them");
-            };
+            let task = super::task_from(name, 1, &Default::default())?;
             let controls = vec![Control::zeros(); task.num_steps()];
             simulate_task(&task, &controls).with_context(|| format!("simulating {name}"))?
         }

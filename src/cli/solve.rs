@@ -7,7 +7,7 @@ use anyhow::{Context, bail};
 use clap::{Args, ValueEnum};
 use hopper::io::csv::write_trajectory_csv;
 use hopper::ocp::Task;
-use hopper::ocp::tasks::{BUILTIN_TASKS, builtin, stretched};
+use hopper::ocp::tasks::BUILTIN_TASKS;
 use hopper::pipeline::{Backend, SolveOutcome, solve_task};
 use hopper::solver::SolveStatus;
 use hopper::solver::ipm::{IpmOptions, IterationRecord, MuStrategy};
@@ -33,7 +33,8 @@ pub enum MuChoice {
 /// Solve one built-in task, or all of them, by trajectory optimization.
 #[derive(Debug, Args)]
 pub struct SolveArgs {
-    /// Task name (see `hopper tasks`) or `all`.
+    /// Built-in task name (see `hopper task list`), `all`, or a task file (`.toml`, see
+    /// `hopper task show`).
     pub task: String,
     /// Output directory: writes DIR/TASK/solution.json and DIR/TASK/trajectory.csv.
     #[arg(long, value_name = "DIR", default_value_os_t = super::default_out())]
@@ -47,8 +48,8 @@ pub struct SolveArgs {
     /// Physical-leg options (PROBLEM.md §6).
     #[command(flatten)]
     pub physics: super::physics::PhysicsArgs,
-    /// Stretch a hop or flip: every phase F times as many knots, h divided by F (the same
-    /// motion at a finer time step; the output directory is TASK-xF).
+    /// Stretch a task with a flight: every phase F times as many knots, h divided by F (the
+    /// same motion at a finer time step; the output directory is TASK-xF).
     #[arg(long, value_name = "F", default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..=4096))]
     pub stretch: u32,
     /// Scaled overall optimality tolerance (IPOPT's `tol`).
@@ -83,28 +84,14 @@ pub struct SolveArgs {
 
 impl SolveArgs {
     fn tasks(&self) -> anyhow::Result<Vec<Task>> {
-        let names: Vec<&str> = if self.task == "all" {
+        let specs: Vec<&str> = if self.task == "all" {
             BUILTIN_TASKS.to_vec()
         } else {
             vec![self.task.as_str()]
         };
-        names
+        specs
             .into_iter()
-            .map(|name| {
-                let mut task = if self.stretch == 1 {
-                    builtin(name).with_context(|| {
-                        format!("unknown task `{name}`; `hopper tasks` lists them, or use `all`")
-                    })?
-                } else {
-                    stretched(name, self.stretch as usize).with_context(|| {
-                        format!(
-                            "cannot stretch `{name}`: --stretch applies to the built-in hops and flips (`hopper tasks`)"
-                        )
-                    })?
-                };
-                self.physics.apply(&mut task)?;
-                Ok(task)
-            })
+            .map(|spec| super::task_from(spec, self.stretch as usize, &self.physics))
             .collect()
     }
 

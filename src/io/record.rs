@@ -26,6 +26,8 @@ pub fn solution_file(task: &Task, traj: &Trajectory, solver: SolverRecord) -> So
     SolutionFile {
         format: SOLUTION_FORMAT.to_string(),
         task: task.name.clone(),
+        description: (!task.description.is_empty()).then(|| task.description.clone()),
+        zero_controls: Some(task.zero_controls),
         params: ParamsRecord::new(p, task.actuation.name(), task.scheme),
         modes: task.modes.clone(),
         x: rows(&traj.x),
@@ -57,7 +59,7 @@ fn fixed<const D: usize>(field: &str, v: &[f64]) -> Result<[f64; D], IoError> {
 
 /// Reconstructs the task a solution file was made for: its parameters, schedule, initial
 /// state, goal (with the components PROBLEM.md §4 constrains for its schedule), reference,
-/// weights and options. The `dynamics` task's zero-control condition is implied by its name.
+/// weights and options. A file without `zero_controls` has it implied by the name `dynamics`.
 pub fn task_of(file: &SolutionFile) -> Result<Task, IoError> {
     file.validate()?;
     let r = &file.params;
@@ -81,7 +83,7 @@ pub fn task_of(file: &SolutionFile) -> Result<Task, IoError> {
         .map(|g| Goal::for_schedule(State::from(g), &file.modes));
     Ok(Task {
         name: file.task.clone(),
-        description: String::new(),
+        description: file.description.clone().unwrap_or_default(),
         params,
         actuation,
         scheme: r.scheme,
@@ -90,7 +92,7 @@ pub fn task_of(file: &SolutionFile) -> Result<Task, IoError> {
         goal,
         reference: file.reference.iter().map(|r| State::from(*r)).collect(),
         weights,
-        zero_controls: file.task == "dynamics",
+        zero_controls: file.zero_controls.unwrap_or(file.task == "dynamics"),
         options: file.options,
     })
 }

@@ -129,6 +129,13 @@ pub struct SolutionFile {
     pub format: String,
     /// Task name (`dynamics`, `vertical-hop`, …).
     pub task: String,
+    /// The task's one-line description; absent from files of older writers.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub description: Option<String>,
+    /// Whether the task constrains every control to zero (the pure-dynamics task); files of
+    /// older writers lack it, and `task = "dynamics"` then implies it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub zero_controls: Option<bool>,
     /// Model parameters.
     pub params: ParamsRecord,
     /// Mode of every knot (N).

@@ -4,16 +4,20 @@
 
 mod constraints;
 pub mod cost;
+pub mod definition;
 pub mod diagnostics;
 pub mod layout;
 pub mod problem;
 pub mod residuals;
+pub mod schedule;
 pub mod scheme;
 mod stages;
 pub mod task;
+pub mod task_file;
 pub mod tasks;
 pub mod trajectory;
 
+pub use definition::TaskDefinition;
 pub use diagnostics::Diagnostics;
 pub use problem::HopperNlp;
 pub use scheme::{Scheme, StepKind};

@@ -3,8 +3,10 @@
 use std::f64::consts::{FRAC_PI_2, FRAC_PI_4, PI, TAU};
 
 use crate::model::{Actuation, Mode, Params, State};
-use crate::ocp::Scheme;
-use crate::ocp::task::{Goal, Task, TaskOptions, Weights, component};
+use crate::ocp::definition::TaskDefinition;
+use crate::ocp::schedule::{self, Phase};
+use crate::ocp::task::{Task, TaskOptions, Weights};
+use crate::ocp::{OcpError, Scheme};
 
 /// Names of the paper's built-in tasks (PROBLEM.md §5), in the paper's order.
 pub const BUILTIN_TASKS: [&str; 5] = [
@@ -87,53 +89,28 @@ pub struct Maneuver {
 }
 
 impl Maneuver {
+    /// The schedule: stance, flight, stance.
+    pub fn phases(&self) -> Vec<Phase> {
+        vec![
+            Phase::stance(self.stance_before),
+            Phase::flight(self.flight, self.apex, self.distance, self.rotation),
+            Phase::stance(self.stance_after),
+        ]
+    }
+
     /// The mode schedule: stance, flight, stance.
     pub fn modes(&self) -> Vec<Mode> {
-        let mut modes = vec![Mode::Stance; self.stance_before];
-        modes.extend(std::iter::repeat_n(Mode::Flight, self.flight));
-        modes.extend(std::iter::repeat_n(Mode::Stance, self.stance_after));
-        modes
+        schedule::modes(&self.phases())
     }
 
     /// The goal state: x_init shifted by the distance in x and rotated by the rotation.
     pub fn goal_state(&self, x_init: &State) -> State {
-        let mut goal = *x_init;
-        goal[component::X] += self.distance;
-        goal[component::THETA1] += self.rotation;
-        goal[component::THETA2] += self.rotation;
-        goal
+        schedule::last_pose(&self.phases(), x_init)
     }
 
     /// The reference of PROBLEM.md §5 at time step `h`.
     pub fn reference(&self, x_init: &State, h: f64) -> Vec<State> {
-        use component::*;
-        let goal = self.goal_state(x_init);
-        let modes = self.modes();
-        let k0 = self.stance_before as f64 - 1.0;
-        let k1 = (self.stance_before + self.flight) as f64;
-        let span = (k1 - k0) * h;
-        let mut reference = Vec::with_capacity(modes.len());
-        for k in 0..modes.len() {
-            let row = if k < self.stance_before {
-                *x_init
-            } else if k < self.stance_before + self.flight {
-                let s = (k as f64 - k0) / (k1 - k0);
-                let mut r = *x_init;
-                r[X] += self.distance * s;
-                r[Y] += self.apex * 4.0 * s * (1.0 - s);
-                r[THETA1] += self.rotation * s;
-                r[THETA2] += self.rotation * s;
-                r[VX] = self.distance / span;
-                r[VY] = self.apex * 4.0 * (1.0 - 2.0 * s) / span;
-                r[OMEGA1] = self.rotation / span;
-                r[OMEGA2] = self.rotation / span;
-                r
-            } else {
-                goal
-            };
-            reference.push(row);
-        }
-        reference
+        schedule::reference(&self.phases(), x_init, h)
     }
 
     /// The same maneuver with every phase `factor` times as many knots (and `h` divided by
@@ -147,24 +124,33 @@ impl Maneuver {
         }
     }
 
-    /// The task of this maneuver from the standing state with default weights.
-    pub fn task(&self, name: &str, description: &str, params: Params) -> Task {
-        let x_init = standing_state();
-        let modes = self.modes();
-        let goal = Goal::for_schedule(self.goal_state(&x_init), &modes);
-        Task {
+    /// The definition of this maneuver from the standing state with default weights, the
+    /// paper's actuation and implicit Euler, and a goal.
+    pub fn definition(&self, name: &str, description: &str, params: Params) -> TaskDefinition {
+        TaskDefinition {
             name: name.to_string(),
             description: description.to_string(),
             params,
             actuation: Actuation::Seed,
             scheme: Scheme::ImplicitEuler,
-            reference: self.reference(&x_init, params.h),
-            modes,
-            x_init,
-            goal: Some(goal),
+            x_init: standing_state(),
+            phases: self.phases(),
             weights: Weights::default(),
-            zero_controls: false,
             options: TaskOptions::default(),
+            goal: true,
+            zero_controls: false,
+        }
+    }
+
+    /// The task of this maneuver from the standing state with default weights.
+    ///
+    /// # Panics
+    /// If the maneuver has an empty phase or `params` are invalid (a programming error:
+    /// user input goes through [`TaskDefinition::task`], which returns the error).
+    pub fn task(&self, name: &str, description: &str, params: Params) -> Task {
+        match self.definition(name, description, params).task() {
+            Ok(task) => task,
+            Err(e) => panic!("invalid maneuver {name}: {e}"),
         }
     }
 }
@@ -196,67 +182,86 @@ pub fn maneuver(name: &str) -> Option<Maneuver> {
     }
 }
 
-/// One-line description of a built-in task.
+/// The description of a built-in task (it is the task's own, carried into its solution file
+/// and shown by the report).
 pub fn describe(name: &str) -> Option<&'static str> {
     Some(match name {
         "dynamics" => {
-            "70 stance knots, u = 0, hanging from the pinned foot: the optimum is the simulator's rollout"
+            "Pure dynamics: 70 knots all in stance, no torques (u ≡ 0), the leg hanging from the pinned foot; the optimum must equal the simulator's rollout"
         }
         "vertical-hop" => {
-            "75 knots (stance 0-24, flight 25-49, stance 50-74), apex 0.2 m, lands where it started"
+            "Vertical hop: 75 knots (stance 0-24, flight 25-49, stance 50-74), 0.2 m flight apex, landing where it took off"
         }
         "forward-hop" => {
-            "75 knots (stance 0-24, flight 25-49, stance 50-74), apex 0.1 m, lands 0.15 m ahead"
+            "Forward hop: 75 knots (stance 0-24, flight 25-49, stance 50-74), 0.1 m apex, landing 0.15 m further in +x"
         }
         "front-flip" => {
-            "100 knots (stance 0-29, flight 30-79, stance 80-99), apex 0.375 m, rotation -2π"
+            "Front flip: 100 knots (stance 0-29, flight 30-79, stance 80-99), 0.375 m apex, one turn clockwise (−2π) in flight, landing and settling"
         }
         "back-flip" => {
-            "100 knots (stance 0-29, flight 30-79, stance 80-99), apex 0.375 m, rotation +2π"
+            "Back flip: 100 knots (stance 0-29, flight 30-79, stance 80-99), 0.375 m apex, one turn counter-clockwise (+2π) in flight, landing and settling"
         }
         "vertical-hop-physical" => {
-            "physical leg, 90 knots (stance 0-39, flight 40-64, stance 65-89), apex 0.2 m"
+            "Vertical hop on the physical leg (PROBLEM.md §6): knee motor and an ankle torque only on the ground, a ground that only pushes, μ = 0.8, the foot above the ground in flight, |τ| ≤ 50 N·m; Hermite–Simpson (§9); 90 knots (stance 0-39, flight 40-64, stance 65-89), 0.2 m apex"
         }
         "forward-hop-physical" => {
-            "physical leg, 80 knots (stance 0-29, flight 30-54, stance 55-79), apex 0.1 m, 0.15 m ahead"
+            "Forward hop on the physical leg (PROBLEM.md §6): knee motor and an ankle torque only on the ground, a ground that only pushes, μ = 0.8, the foot above the ground in flight, |τ| ≤ 50 N·m; Hermite–Simpson (§9); 80 knots (stance 0-29, flight 30-54, stance 55-79), 0.1 m apex, 0.15 m ahead"
         }
         "back-flip-physical" => {
-            "physical leg, 100 knots (stance 0-29, flight 30-79, stance 80-99), apex 0.375 m, rotation +2π"
+            "Back flip on the physical leg (PROBLEM.md §6): knee motor and an ankle torque only on the ground, a ground that only pushes, μ = 0.8, the foot above the ground in flight, |τ| ≤ 50 N·m; Hermite–Simpson (§9); 100 knots (stance 0-29, flight 30-79, stance 80-99), 0.375 m apex, +2π"
         }
         "front-flip-physical" => {
-            "physical leg, 130 knots (stance 0-59, flight 60-109, stance 110-129), apex 0.375 m, rotation -2π"
+            "Front flip on the physical leg (PROBLEM.md §6): knee motor and an ankle torque only on the ground, a ground that only pushes, μ = 0.8, the foot above the ground in flight, |τ| ≤ 50 N·m; Hermite–Simpson (§9); a longer first stance: 130 knots (stance 0-59, flight 60-109, stance 110-129), 0.375 m apex, −2π"
         }
         _ => return None,
     })
 }
 
 /// The pure-dynamics task: 70 stance knots, zero controls, no goal, reference x_init.
-pub fn dynamics_task(params: Params) -> Task {
-    let x_init = hanging_state();
-    let n = 70;
-    Task {
+pub fn dynamics_definition(params: Params) -> TaskDefinition {
+    TaskDefinition {
         name: "dynamics".into(),
         description: describe("dynamics").unwrap_or_default().into(),
         params,
         actuation: Actuation::Seed,
         scheme: Scheme::ImplicitEuler,
-        modes: vec![Mode::Stance; n],
-        x_init,
-        goal: None,
-        reference: vec![x_init; n],
+        x_init: hanging_state(),
+        phases: vec![Phase::stance(70)],
         weights: Weights::default(),
-        zero_controls: true,
         options: TaskOptions::default(),
+        goal: false,
+        zero_controls: true,
     }
+}
+
+/// The pure-dynamics task with parameters `params` (see [`dynamics_definition`]).
+///
+/// # Errors
+/// [`OcpError::InvalidTask`] if `params` are invalid.
+pub fn dynamics_task(params: Params) -> Result<Task, OcpError> {
+    dynamics_definition(params).task()
+}
+
+/// The definition of a built-in task (a paper task or a physical one) with default
+/// parameters, or `None` for an unknown name.
+pub fn definition(name: &str) -> Option<TaskDefinition> {
+    if name == "dynamics" {
+        return Some(dynamics_definition(Params::default()));
+    }
+    let (m, physical) = builtin_maneuver(name)?;
+    let mut def = m.definition(name, describe(name).unwrap_or_default(), Params::default());
+    if physical {
+        def.actuation = Actuation::Knee;
+        def.scheme = Scheme::HermiteSimpson;
+        def.options = TaskOptions::physical();
+    }
+    Some(def)
 }
 
 /// A built-in task by name (a paper task or a physical one) with default parameters, or
 /// `None` for an unknown name.
 pub fn builtin(name: &str) -> Option<Task> {
-    if name == "dynamics" {
-        return Some(dynamics_task(Params::default()));
-    }
-    stretched(name, 1)
+    definition(name)?.task().ok()
 }
 
 /// The maneuver of a built-in hop or flip (paper or physical) and whether it is physical.
@@ -280,29 +285,10 @@ fn builtin_maneuver(name: &str) -> Option<(Maneuver, bool)> {
 /// the task's own actuation, scheme and options. `None` for `dynamics`, an unknown name or
 /// `factor = 0`.
 pub fn stretched(name: &str, factor: usize) -> Option<Task> {
-    if factor == 0 {
+    if factor == 0 || name == "dynamics" {
         return None;
     }
-    let (m, physical) = builtin_maneuver(name)?;
-    let params = Params::default().with_time_step(Params::default().h / factor as f64);
-    let mut task = m
-        .stretched(factor)
-        .task(name, describe(name).unwrap_or_default(), params);
-    if physical {
-        task.actuation = Actuation::Knee;
-        task.scheme = Scheme::HermiteSimpson;
-        task.options = TaskOptions::physical();
-    }
-    if factor > 1 {
-        task.name = format!("{name}-x{factor}");
-        task.description = format!(
-            "{} (stretched ×{factor}: {} knots, h = {} s)",
-            task.description,
-            task.num_knots(),
-            task.params.h
-        );
-    }
-    Some(task)
+    definition(name)?.stretched_named(factor).task().ok()
 }
 
 /// The vertical hop with every phase `factor` times as long in knots and `h` divided by

@@ -126,6 +126,8 @@ pub fn hop(
     SolutionFile {
         format: SOLUTION_FORMAT.into(),
         task: task.into(),
+        description: None,
+        zero_controls: None,
         params: p,
         modes,
         x,

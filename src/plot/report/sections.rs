@@ -17,32 +17,6 @@ use super::{
     CONTINUOUS_REPLAY_FILE, CONTINUOUS_REPLAY_GIF, REPLAY_FILE, ReportEntry, SOLUTION_FILE,
 };
 
-/// A one-line description of the built-in tasks (PROBLEM.md §5, §6).
-fn describe(task: &str) -> &'static str {
-    match task {
-        "dynamics" => {
-            "Pure dynamics: no torques (u ≡ 0), all knots in stance, the leg hanging from the \
-             pinned foot; the optimum must equal the simulator's rollout."
-        }
-        "vertical-hop" => "Vertical hop: stance, 0.2 m flight apex, landing where it took off.",
-        "forward-hop" => "Forward hop: stance, 0.1 m apex, landing 0.15 m further in +x.",
-        "front-flip" => "Front flip: one turn clockwise (−2π) in flight, landing and settling.",
-        "back-flip" => {
-            "Back flip: one turn counter-clockwise (+2π) in flight, landing and settling."
-        }
-        "vertical-hop-physical"
-        | "forward-hop-physical"
-        | "front-flip-physical"
-        | "back-flip-physical" => {
-            "The same motion on the physical leg (PROBLEM.md §6): knee motor and an ankle \
-             torque only on the ground, a ground that only pushes, inside a μ = 0.8 friction \
-             cone, the foot above the ground in flight, |τ| ≤ 50 N·m, a longer first stance \
-             where needed; transcribed with Hermite–Simpson (§9)."
-        }
-        _ => "",
-    }
-}
-
 /// "back-flip" → "Back flip": a motion's name as a title.
 fn title(task: &str) -> String {
     let words = task.replace('-', " ");
@@ -190,7 +164,7 @@ pub(super) fn task_section(
          <a href=\"{sub}/{SOLUTION_FILE}\">solution (JSON)</a>{replay_links}</p>\n{compare}\
          {continuous}",
         task = escape_html(&sol.task),
-        desc = escape_html(describe(&sol.task)),
+        desc = escape_html(sol.description.as_deref().unwrap_or_default()),
         setup = escape_html(&setup(sol)),
         diagnostics = escape_html(&diagnostics(sol)?.summary()),
         name = escape_html(&sol.solver.name),
@@ -284,7 +258,7 @@ pub(super) fn motion_section(
          <table class=\"facts replays\"><thead><tr><th>plan</th>{REPLAY_HEADERS}</tr></thead>\n\
          <tbody>\n{rows}</tbody></table>\n{paper_section}{physical_section}</section>\n",
         sub = subs[0],
-        desc = escape_html(describe(&paper.solution.task)),
+        desc = escape_html(paper.solution.description.as_deref().unwrap_or_default()),
         paper_section = task_section(paper, subs[0], indices[0], 3)?,
         physical_section = task_section(physical, subs[1], indices[1], 3)?,
     ))
