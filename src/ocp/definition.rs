@@ -118,7 +118,7 @@ impl TaskDefinition {
             return Err(bad(
                 "x_init",
                 format!(
-                    "the foot must be on the ground (|p_f,y| ≤ {FOOT_ON_GROUND_TOLERANCE} m), but it is at y = {height} m (y = ½·l1·cos θ1 puts it there)"
+                    "the foot is at p_f,y = y − ½·l1·cos θ1 = {height} m; it must be on the ground (|p_f,y| ≤ {FOOT_ON_GROUND_TOLERANCE:e} m)"
                 ),
             ));
         }

@@ -219,6 +219,7 @@ pub fn parse(text: &str, origin: &str) -> Result<TaskDefinition, TaskFileError> 
         .map(|v| fixed::<8>(&mut loc, "x_init", v))
         .transpose()?
         .map_or_else(standing_state, State::from);
+    let last_phase = doc.phase.get_ref().last().map(Spanned::span);
     let phases = phases(doc.phase, &mut loc)?;
     let weights = weights(doc.weights.unwrap_or_default(), &mut loc)?;
     let mut options_doc = doc.options.unwrap_or_default();
@@ -237,13 +238,15 @@ pub fn parse(text: &str, origin: &str) -> Result<TaskDefinition, TaskFileError> 
         "options.zero_controls",
     )?;
     let options = options(options_doc, &mut loc)?;
-    let mut note_bool = |field: &str, value: &Option<Spanned<bool>>| {
+    for (field, value) in [("goal", &goal), ("zero_controls", &zero_controls)] {
         if let Some(v) = value {
             loc.note(field, v.span());
         }
-    };
-    note_bool("goal", &goal);
-    note_bool("zero_controls", &zero_controls);
+    }
+    if let (None, Some(span)) = (&goal, last_phase) {
+        // A goal the file does not mention is about its last phase.
+        loc.note("goal", span);
+    }
     let def = TaskDefinition {
         name: doc.name.into_inner(),
         description: doc.description.unwrap_or_default(),
@@ -264,16 +267,32 @@ pub fn parse(text: &str, origin: &str) -> Result<TaskDefinition, TaskFileError> 
     Ok(def)
 }
 
-/// The key whose value starts at `span` (for a serde error), or `file`.
+/// The key whose value starts at `span` (for a serde error), qualified by the table it is
+/// in (`model.mass`, `phase[1].apx`), or `file`.
 fn field_at(text: &str, span: &Range<usize>) -> String {
     let start = span.start.min(text.len());
     let line_start = text[..start].rfind('\n').map_or(0, |i| i + 1);
-    let line = &text[line_start..];
-    let line = line.split('\n').next().unwrap_or("");
+    let line = text[line_start..].split('\n').next().unwrap_or("");
     let key = line.split('=').next().unwrap_or("").trim();
-    let key = key.trim_matches(|c| c == '[' || c == ']').trim();
-    if key.is_empty() || key.contains(char::is_whitespace) {
-        "file".into()
+    if key.is_empty() || key.starts_with('[') || key.contains(char::is_whitespace) {
+        return "file".into();
+    }
+    // The last table header above the key, and for an array of tables its index.
+    let above: Vec<&str> = text[..line_start].lines().map(str::trim).collect();
+    let header = above.iter().rposition(|l| l.starts_with('['));
+    let Some(h) = header else {
+        return key.to_string();
+    };
+    let head = above[h].split('#').next().unwrap_or("").trim();
+    if let Some(name) = head.strip_prefix("[[").and_then(|r| r.strip_suffix("]]")) {
+        let name = name.trim();
+        let index = above[..h]
+            .iter()
+            .filter(|l| l.split('#').next().unwrap_or("").trim() == head)
+            .count();
+        format!("{name}[{index}].{key}")
+    } else if let Some(name) = head.strip_prefix('[').and_then(|r| r.strip_suffix(']')) {
+        format!("{}.{key}", name.trim())
     } else {
         key.to_string()
     }
