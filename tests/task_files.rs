@@ -63,7 +63,8 @@ fn the_reference_rule_reproduces_section_5_for_every_builtin() {
         0.0,
         0.0,
     ]);
-    let cases: [(&str, [usize; 3], (f64, f64, f64)); 8] = [
+    type Case = (&'static str, [usize; 3], (f64, f64, f64));
+    let cases: [Case; 8] = [
         ("vertical-hop", [25, 25, 25], (0.2, 0.0, 0.0)),
         ("forward-hop", [25, 25, 25], (0.1, 0.15, 0.0)),
         ("front-flip", [30, 50, 20], (0.375, 0.0, -TAU)),
