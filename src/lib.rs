@@ -19,6 +19,7 @@
 //! `[q; q̇]`, controls `u = [τ1, τ2]` in N·m and contact force `λ = [λx, λy]` in N.
 #![warn(missing_docs)]
 
+pub mod app;
 pub mod bench;
 pub mod io;
 pub mod model;

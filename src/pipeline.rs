@@ -152,6 +152,9 @@ pub enum SolveError {
     /// The task is invalid.
     #[error(transparent)]
     Task(#[from] crate::ocp::OcpError),
+    /// The initial guess does not fit the task.
+    #[error("invalid initial guess: {0}")]
+    Guess(String),
     /// The native solver rejected its options or the problem structure.
     #[error(transparent)]
     Native(#[from] crate::solver::ipm::IpmError),
@@ -175,6 +178,52 @@ pub struct SolveOutcome {
     pub solve_seconds: f64,
 }
 
+/// An initial guess of the primal trajectory (N states, N−1 controls and forces); the
+/// transcription derives its other variables (Hermite–Simpson's extras) from it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct InitialGuess {
+    /// States x_0 … x_{N−1}.
+    pub x: Vec<crate::model::State>,
+    /// Controls u_0 … u_{N−2}.
+    pub u: Vec<Control>,
+    /// Contact forces λ_0 … λ_{N−2}.
+    pub lambda: Vec<crate::model::Force>,
+}
+
+impl InitialGuess {
+    /// The guess of PROBLEM.md §4: the reference for x, u = λ = 0.
+    pub fn reference(task: &Task) -> Self {
+        let steps = task.num_steps();
+        Self {
+            x: task.reference.clone(),
+            u: vec![Control::zeros(); steps],
+            lambda: vec![crate::model::Force::zeros(); steps],
+        }
+    }
+
+    /// The states, controls and forces of a solution file (to start from a solved
+    /// neighbour); `None` if its sizes are not those of `task`.
+    pub fn from_file(file: &SolutionFile, task: &Task) -> Option<Self> {
+        let (n, steps) = (task.num_knots(), task.num_steps());
+        if file.x.len() != n || file.u.len() != steps || file.lambda.len() != steps {
+            return None;
+        }
+        Some(Self {
+            x: file
+                .x
+                .iter()
+                .map(|r| crate::model::State::from(*r))
+                .collect(),
+            u: file.u.iter().map(|r| Control::from(*r)).collect(),
+            lambda: file
+                .lambda
+                .iter()
+                .map(|r| crate::model::Force::from(*r))
+                .collect(),
+        })
+    }
+}
+
 /// Transcribes `task` and solves it with `backend`; `log` receives the native solver's
 /// iteration records (IPOPT prints its own log when its `print_level` asks for it).
 pub fn solve_task(
@@ -182,8 +231,34 @@ pub fn solve_task(
     backend: &Backend,
     log: Option<&mut dyn FnMut(&crate::solver::ipm::IterationRecord)>,
 ) -> Result<SolveOutcome, SolveError> {
+    solve_task_from(task, backend, None, log)
+}
+
+/// [`solve_task`] from the initial guess `guess` instead of the reference (`None`: the
+/// reference).
+///
+/// # Errors
+/// As [`solve_task`], and [`SolveError::Guess`] if the guess's sizes are not the task's.
+pub fn solve_task_from(
+    task: &Task,
+    backend: &Backend,
+    guess: Option<&InitialGuess>,
+    log: Option<&mut dyn FnMut(&crate::solver::ipm::IterationRecord)>,
+) -> Result<SolveOutcome, SolveError> {
     let start = std::time::Instant::now();
-    let nlp = crate::ocp::HopperNlp::new(task.clone())?;
+    let mut nlp = crate::ocp::HopperNlp::new(task.clone())?;
+    if let Some(g) = guess {
+        let (n, steps) = (task.num_knots(), task.num_steps());
+        if g.x.len() != n || g.u.len() != steps || g.lambda.len() != steps {
+            return Err(SolveError::Guess(format!(
+                "the initial guess has {} states, {} controls and {} forces; the task needs {n}, {steps} and {steps}",
+                g.x.len(),
+                g.u.len(),
+                g.lambda.len()
+            )));
+        }
+        nlp.set_initial_trajectory(&g.x, &g.u, &g.lambda);
+    }
     let result = match backend {
         Backend::Native(options) => {
             let mut solver: crate::solver::ipm::IpmSolver =

@@ -52,6 +52,19 @@ pub struct SolveArgs {
     /// same motion at a finer time step; the output directory is TASK-xF).
     #[arg(long, value_name = "F", default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..=4096))]
     pub stretch: u32,
+    /// Multi-start: solve from the reference and N−1 perturbed initial guesses in parallel
+    /// (all cores), keep the cheapest converged solution, and report how many starts
+    /// converged and the distinct local minima found. Writes multistart.json (every start)
+    /// next to the kept solution.
+    #[arg(long, value_name = "N", default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..=100000))]
+    pub starts: u32,
+    /// Seed of the multi-start perturbations (the same seed gives the same starts).
+    #[arg(long, value_name = "S", default_value_t = 0)]
+    pub seed: u64,
+    /// Relative size of the multi-start perturbations: states by σ·(1 + |r|), controls by
+    /// σ times the torque limit (50 N·m without one), Gaussian.
+    #[arg(long, value_name = "F", default_value_t = 0.05, value_parser = parse_sigma)]
+    pub sigma: f64,
     /// Scaled overall optimality tolerance (IPOPT's `tol`).
     #[arg(long, default_value_t = 1e-8)]
     pub tol: f64,
@@ -124,6 +137,19 @@ impl SolveArgs {
     }
 }
 
+/// A finite σ ≥ 0.
+fn parse_sigma(text: &str) -> Result<f64, String> {
+    let v: f64 = text
+        .trim()
+        .parse()
+        .map_err(|_| format!("`{text}` is not a number"))?;
+    if v.is_finite() && v >= 0.0 {
+        Ok(v)
+    } else {
+        Err(format!("must be finite and ≥ 0, got {v}"))
+    }
+}
+
 #[cfg(feature = "ipopt")]
 fn ipopt_backend(args: &SolveArgs) -> anyhow::Result<Backend> {
     use hopper::solver::ipopt::{IpoptOptions, MuStrategy as IpoptMu, OptionValue};
@@ -169,8 +195,12 @@ pub fn run(args: &SolveArgs) -> anyhow::Result<ExitCode> {
     let tasks = args.tasks()?;
     let mut all_converged = true;
     for task in &tasks {
-        let outcome = solve_one(task, &backend, args.quiet)?;
         let dir = args.out.join(&task.name);
+        let outcome = if args.starts > 1 {
+            multistart(task, &backend, args, &dir)?
+        } else {
+            solve_one(task, &backend, args.quiet)?
+        };
         let json = dir.join("solution.json");
         outcome.file.write(&json)?;
         write_trajectory_csv(&outcome.file, &dir.join("trajectory.csv"))?;
@@ -194,6 +224,78 @@ pub fn run(args: &SolveArgs) -> anyhow::Result<ExitCode> {
     } else {
         ExitCode::from(1)
     })
+}
+
+/// Multi-starts `task`, prints every start and the minima, writes multistart.json into
+/// `dir`; returns the kept solution.
+fn multistart(
+    task: &Task,
+    backend: &Backend,
+    args: &SolveArgs,
+    dir: &std::path::Path,
+) -> anyhow::Result<SolveOutcome> {
+    use hopper::app::multistart::{MultiStartOptions, solve_multistart};
+    let options = MultiStartOptions {
+        starts: args.starts as usize,
+        seed: args.seed,
+        sigma: args.sigma,
+    };
+    println!(
+        "== {} ({} knots, {}): {} starts, seed {}, σ {}, {} threads",
+        task.name,
+        task.num_knots(),
+        backend.name(),
+        options.starts,
+        options.seed,
+        options.sigma,
+        rayon::current_num_threads()
+    );
+    let quiet = args.quiet;
+    let ms = solve_multistart(task, backend, &options, &|r| {
+        if !quiet {
+            println!(
+                "  start {:>4}  {:<17} {:>5} iterations  cost {:>14.6}  {:.2} s",
+                r.start,
+                r.status.as_str(),
+                r.iterations,
+                r.cost,
+                r.solve_seconds
+            );
+        }
+    })
+    .with_context(|| format!("solving {}", task.name))?;
+    println!(
+        "{}: {}/{} starts converged; {} distinct local minima (cost × starts):",
+        task.name,
+        ms.converged(),
+        ms.starts.len(),
+        ms.minima.len()
+    );
+    for m in &ms.minima {
+        println!(
+            "  {:>14.6} × {:<4} (first found by start {})",
+            m.cost, m.count, m.first_start
+        );
+    }
+    println!(
+        "kept start {} ({})",
+        ms.best_start,
+        ms.best.result.status.as_str()
+    );
+    let record = serde_json::json!({
+        "format": "hopper-multistart/1",
+        "task": task.name,
+        "seed": options.seed,
+        "sigma": options.sigma,
+        "kept_start": ms.best_start,
+        "converged": ms.converged(),
+        "minima": ms.minima,
+        "starts": ms.starts,
+    });
+    let path = dir.join("multistart.json");
+    hopper::io::write_text(&path, &serde_json::to_string_pretty(&record)?)?;
+    println!("wrote {}", path.display());
+    Ok(ms.best)
 }
 
 fn solve_one(task: &Task, backend: &Backend, quiet: bool) -> anyhow::Result<SolveOutcome> {

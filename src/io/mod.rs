@@ -56,7 +56,9 @@ pub fn write_text(path: &Path, text: &str) -> Result<(), IoError> {
     write_bytes(path, text.as_bytes())
 }
 
-/// Writes `bytes` to `path`, creating the parent directories.
+/// Writes `bytes` to `path` atomically, creating the parent directories: into a temporary
+/// file beside it, then renamed over it, so that an interrupted run leaves either the old
+/// file or the whole new one, never a truncated one.
 pub fn write_bytes(path: &Path, bytes: &[u8]) -> Result<(), IoError> {
     let wrap = |source| IoError::Write {
         path: path.to_path_buf(),
@@ -65,5 +67,21 @@ pub fn write_bytes(path: &Path, bytes: &[u8]) -> Result<(), IoError> {
     if let Some(parent) = path.parent().filter(|p| !p.as_os_str().is_empty()) {
         std::fs::create_dir_all(parent).map_err(wrap)?;
     }
-    std::fs::write(path, bytes).map_err(wrap)
+    let name = path.file_name().map_or_else(
+        || std::ffi::OsString::from("output"),
+        std::ffi::OsStr::to_os_string,
+    );
+    let mut temp_name = std::ffi::OsString::from(".");
+    temp_name.push(&name);
+    temp_name.push(format!(
+        ".tmp-{}-{:?}",
+        std::process::id(),
+        std::thread::current().id()
+    ));
+    let temp = path.with_file_name(temp_name);
+    let written = std::fs::write(&temp, bytes).and_then(|()| std::fs::rename(&temp, path));
+    if written.is_err() {
+        let _ = std::fs::remove_file(&temp);
+    }
+    written.map_err(wrap)
 }
