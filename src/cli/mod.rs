@@ -8,6 +8,7 @@ mod replay;
 mod report;
 mod simulate;
 mod solve;
+mod sweep;
 mod task;
 mod tasks;
 mod verify;
@@ -63,6 +64,14 @@ pub enum Command {
     /// `not confirmed`. Writes replay.json and replay.svg/.png next to the file (or into
     /// --out DIR). Exit status 0 if confirmed, 1 if not, 2 on an error.
     Replay(replay::ReplayArgs),
+    /// Solve a task over a grid of parameter values, in parallel, and tabulate the results.
+    ///
+    /// `hopper sweep FILE.toml --set apex=0.1:0.5:9 --set friction=0.3,0.5,0.8`: the grid
+    /// of every `--set` axis, solved in parallel waves with each point warm-started from a
+    /// solved neighbour; writes DIR/NAME-sweep/ with sweep.csv, sweep.jsonl (a row per
+    /// point), sweep.svg/.png and every point's solution. Exit status 1 if a point did not
+    /// converge (all is written all the same), 2 on an error.
+    Sweep(sweep::SweepArgs),
     /// Measure the solvers: solve times on the tasks, and scaling with the number of knots.
     Bench(bench::BenchArgs),
     /// Draw the figures of a solution file (time series; solver vs simulator replay).
@@ -125,6 +134,7 @@ pub fn main() -> ExitCode {
         Command::Simulate(args) => simulate::run(&args),
         Command::Verify(args) => verify::run(&args),
         Command::Replay(args) => replay::run(&args),
+        Command::Sweep(args) => sweep::run(&args),
         Command::Bench(args) => bench::run(&args),
         Command::Plot(args) => plot::run(&args),
         Command::Animate(args) => animate::run(&args),

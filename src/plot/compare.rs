@@ -203,7 +203,9 @@ fn compare_spec(sol: &SolutionFile, replay: &SolutionFile, overlay: &Overlay) ->
     ];
     FigureSpec {
         title: format!("{} — {}", sol.task, overlay.title),
+        x_start: 0.0,
         t_end: final_time(sol),
+        x_desc: "t [s]".into(),
         stance: stance_intervals(sol),
         size: panels::figure_size(panels.len()),
         panels,

@@ -113,7 +113,9 @@ fn trajectory_spec(sol: &SolutionFile) -> FigureSpec {
     ];
     FigureSpec {
         title: headline(sol),
+        x_start: 0.0,
         t_end: final_time(sol),
+        x_desc: "t [s]".into(),
         stance: stance_intervals(sol),
         size: panels::figure_size(panels.len()),
         panels,

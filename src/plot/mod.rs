@@ -11,6 +11,7 @@
 //! - [`animation_gif`]: the leg as an animated GIF (`animation.gif`).
 //! - [`animation_html`]: the leg as an interactive HTML player (`animation.html`).
 //! - [`report`]: `index.html` with all of the above for several tasks.
+//! - [`sweep`]: cost and diagnostics against a swept parameter (`sweep.svg` / `.png`).
 //!
 //! Conventions: time `t_k = k·h` in s; a step's control and contact force (`u_k`, `λ_k`) are
 //! drawn as constant over `[t_k, t_{k+1}]`; stance phases are shaded grey; angles in rad,
@@ -30,5 +31,6 @@ pub mod report;
 mod scene;
 mod series;
 mod style;
+pub mod sweep;
 
 pub use error::PlotError;

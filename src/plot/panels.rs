@@ -39,6 +39,8 @@ pub(crate) enum Stroke {
     /// A wide translucent line, so that a dashed curve drawn on top stays visible where
     /// the two coincide (the solver under the simulator).
     Wide,
+    /// A solid line with a dot at every point (a sweep's grid points).
+    Markers,
 }
 
 /// One panel: a caption, the unit-bearing y-axis description and its curves.
@@ -55,8 +57,13 @@ pub(crate) struct Panel {
 pub(crate) struct FigureSpec {
     /// Title line.
     pub title: String,
-    /// Time of the last knot, s (the time axis is `[0, t_end]`).
+    /// Left end of the horizontal axis (0 for time).
+    pub x_start: f64,
+    /// Time of the last knot, s (the time axis is `[x_start, t_end]`); the right end of
+    /// the horizontal axis in general.
     pub t_end: f64,
+    /// Description of the horizontal axis with unit (`t [s]`).
+    pub x_desc: String,
     /// Stance intervals to shade, s.
     pub stance: Vec<(f64, f64)>,
     /// The panels.
@@ -109,7 +116,13 @@ fn draw_figure<DB: DrawingBackend>(
     let body = root.titled(&spec.title, (FAMILY, TITLE_SIZE).into_font().color(&INK))?;
     let rows = body.split_evenly((spec.panels.len().max(1), 1));
     let mut geometry = Vec::with_capacity(spec.panels.len());
-    let t_end = if spec.t_end > 0.0 { spec.t_end } else { 1.0 };
+    let x0 = spec.x_start;
+    let t_end = if spec.t_end > x0 {
+        spec.t_end
+    } else {
+        x0 + 1.0
+    };
+    let x_span = t_end - x0;
     for (area, panel) in rows.iter().zip(&spec.panels) {
         let (w, _) = area.dim_in_pixel();
         let legend_w = 170.min(w / 4);
@@ -127,10 +140,10 @@ fn draw_figure<DB: DrawingBackend>(
             .margin_right(14)
             .x_label_area_size(40)
             .y_label_area_size(78)
-            .build_cartesian_2d(0.0..t_end, y.clone())?;
+            .build_cartesian_2d(x0..t_end, y.clone())?;
         chart
             .configure_mesh()
-            .x_desc("t [s]")
+            .x_desc(&spec.x_desc)
             .y_desc(&panel.y_desc)
             .label_style((FAMILY, TICK_SIZE).into_font().color(&INK))
             .axis_desc_style((FAMILY, LABEL_SIZE).into_font().color(&INK))
@@ -139,7 +152,7 @@ fn draw_figure<DB: DrawingBackend>(
             .x_labels(10)
             .y_labels(6)
             .max_light_lines(4)
-            .x_label_formatter(&|v| tick(*v, t_end))
+            .x_label_formatter(&|v| tick(*v, x_span))
             .y_label_formatter(&|v| tick(*v, y_span))
             .draw()?;
         chart.draw_series(spec.stance.iter().map(|&(a, b)| {
@@ -160,12 +173,17 @@ fn draw_figure<DB: DrawingBackend>(
                     let style = c.color.stroke_width(CURVE_WIDTH);
                     chart.draw_series(DashedLineSeries::new(points, DASH.0, DASH.1, style))?;
                 }
+                Stroke::Markers => {
+                    let style = c.color.stroke_width(CURVE_WIDTH);
+                    chart.draw_series(LineSeries::new(points.clone(), style))?;
+                    chart.draw_series(points.map(|p| Circle::new(p, 4, c.color.filled())))?;
+                }
             }
         }
-        let (left, top) = chart.backend_coord(&(0.0, y.end));
+        let (left, top) = chart.backend_coord(&(x0, y.end));
         let (right, bottom) = chart.backend_coord(&(t_end, y.start));
         geometry.push(PanelGeometry {
-            t0: 0.0,
+            t0: x0,
             t1: t_end,
             left,
             right,
@@ -203,6 +221,10 @@ fn draw_legend<DB: DrawingBackend>(
                 for (a, b) in [(4, 14), (19, 29), (34, 40)] {
                     area.draw(&PathElement::new(vec![(a, y), (b, y)], style))?;
                 }
+            }
+            Stroke::Markers => {
+                area.draw(&PathElement::new(vec![(4, y), (40, y)], style))?;
+                area.draw(&Circle::new((22, y), 4, c.color.filled()))?;
             }
         }
         area.draw(&Text::new(c.label.clone(), (48, y), font.clone()))?;
