@@ -2,16 +2,24 @@
 //!
 //! Trajectory optimization of hops and flips for a planar two-link (RR) robot leg.
 //!
-//! The data flows one way, and each layer knows nothing of those above it:
+//! The data flows one way, and each module knows nothing of those that use it:
 //!
 //! ```text
-//! model  (parameters, kinematics, M, C, f and their exact derivatives)
-//!   -> sim    (implicit-Euler hybrid simulator; continuous RK4 replay)
-//!   -> ocp    (a task: knots, modes, reference, weights -> a sparse NLP)
-//!   -> solver (interior point behind the `Nlp` trait; IPOPT as a second backend)
-//!   -> io     (solution JSON / CSV)
-//!   -> plot   (figures, animation, report)
+//! model   parameters, kinematics, M, C, f and their exact derivatives; actuations
+//!  ├─> sim      implicit-Euler hybrid simulator; continuous RK4 replay
+//!  └─> ocp      tasks, task files and schedules; transcriptions into a sparse NLP ─┐
+//!                                                                                   ├─> nlp
+//!      solver   interior point over the `Nlp` trait; IPOPT as a second backend ───┘   the NLP
+//!                                                                                      trait and
+//! io      solution JSON / CSV                            (uses model, ocp)             its result
+//! replay  a plan's controls on the continuous leg        (uses io, sim, ocp)
+//! plot    figures, animations, the report page, sweeps   (uses io, replay)
+//! app     jobs: solve, simulate, verify, report, bench, multi-start, sweep (uses all)
 //! ```
+//!
+//! `ocp` and `solver` meet only in `nlp`: the transcription implements the trait, the
+//! solvers consume it. The `hopper` binary (`src/cli`) parses arguments, calls `app` and
+//! prints.
 //!
 //! The model, the simulator and the optimization problem are those of the project's
 //! PROBLEM.md: generalized coordinates `q = [x, y, θ1, θ2]` (centre of mass of link 1 in
@@ -20,14 +28,11 @@
 #![warn(missing_docs)]
 
 pub mod app;
-pub mod bench;
 pub mod io;
 pub mod model;
+pub mod nlp;
 pub mod ocp;
-pub mod pipeline;
 pub mod plot;
 pub mod replay;
-pub mod report;
 pub mod sim;
 pub mod solver;
-pub mod verify;

@@ -15,7 +15,6 @@ use crate::model::{Actuation, Control, State};
 use crate::ocp::Scheme;
 use crate::ocp::cost::trajectory_cost;
 use crate::ocp::diagnostics::FlightMomentum;
-use crate::pipeline::PipelineError;
 use crate::sim::continuous::{ContinuousOptions, StepExtreme, replay_continuous};
 
 /// The solver name of a replayed trajectory's solution file (`solver.name`).
@@ -263,18 +262,29 @@ impl ReplayReport {
     }
 }
 
+/// Why a plan could not be replayed.
+#[derive(Debug, thiserror::Error)]
+pub enum ReplayError {
+    /// The file is invalid or does not describe a task.
+    #[error(transparent)]
+    Io(#[from] crate::io::IoError),
+    /// The continuous replay cannot be carried out.
+    #[error(transparent)]
+    Sim(#[from] crate::sim::SimError),
+}
+
 /// Replays the controls of the plan `file` through the continuous hybrid dynamics with
 /// `options` and compares the replay with the plan's knots under the default
 /// [`ConfirmTolerances`].
 ///
 /// # Errors
-/// [`PipelineError::Io`] if the file is invalid or does not describe a task,
-/// [`PipelineError::Sim`] if the replay cannot be carried out (invalid options, a schedule
+/// [`ReplayError::Io`] if the file is invalid or does not describe a task,
+/// [`ReplayError::Sim`] if the replay cannot be carried out (invalid options, a schedule
 /// starting in flight, a singular system, a replay that blows up).
 pub fn replay_file(
     file: &SolutionFile,
     options: &ContinuousOptions,
-) -> Result<ReplayReport, PipelineError> {
+) -> Result<ReplayReport, ReplayError> {
     let task = task_of(file)?;
     let controls: Vec<Control> = file.u.iter().map(|u| Control::from(*u)).collect();
     let replay = replay_continuous(

@@ -1,6 +1,6 @@
 //! The tables of `hopper::bench` from a report built by hand: what each cell shows.
 
-use hopper::bench::{
+use hopper::app::bench::{
     BENCH_FORMAT, BenchReport, Ratio, ScalingReport, ScalingRow, ScalingRun, SolverTiming,
     TaskBench, scaling_table, task_table,
 };

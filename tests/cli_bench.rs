@@ -182,7 +182,7 @@ fn json_report_has_the_documented_shape() {
 #[test]
 fn json_report_reads_back_into_the_library_type() {
     let json = small_json();
-    let report: hopper::bench::BenchReport =
+    let report: hopper::app::bench::BenchReport =
         serde_json::from_value(json.clone()).expect("the report's own type reads it");
     assert_eq!(report.tasks.len(), 2);
     assert_eq!(serde_json::to_value(&report).expect("serializes"), json);

@@ -17,12 +17,12 @@
 //! `converged`.
 #![cfg(feature = "ipopt")]
 
+use hopper::app::pipeline::{
+    Backend, SolveOutcome, default_ipopt_options, default_native_options, solve_task,
+};
 use hopper::model::Actuation;
 use hopper::ocp::tasks::builtin;
 use hopper::ocp::{HopperNlp, Task, TaskOptions};
-use hopper::pipeline::{
-    Backend, SolveOutcome, default_ipopt_options, default_native_options, solve_task,
-};
 use hopper::solver::{Nlp, SolveResult, SolveStatus};
 
 /// §4: largest constraint residual at convergence.

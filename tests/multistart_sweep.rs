@@ -3,9 +3,9 @@
 use std::process::Command;
 
 use hopper::app::multistart::{MultiStartOptions, perturbed_guess, solve_multistart};
+use hopper::app::pipeline::{Backend, InitialGuess, default_native_options};
 use hopper::app::sweep::{self, Target, coordinates, neighbour, parse_axis};
 use hopper::ocp::tasks::{builtin, definition};
-use hopper::pipeline::{Backend, InitialGuess, default_native_options};
 use hopper::solver::SolveStatus;
 
 fn hopper(args: &[&str]) -> std::process::Output {

@@ -1,10 +1,10 @@
 //! The paper's five tasks solved by the native interior-point method to the §4 tolerance,
 //! the pure-dynamics optimum against the simulator, and the physical options.
 
+use hopper::app::pipeline::{Backend, SolveOutcome, simulate_task, solve_task};
 use hopper::io::trajectory_of;
 use hopper::model::{Control, Mode, kinematics};
 use hopper::ocp::tasks;
-use hopper::pipeline::{Backend, SolveOutcome, simulate_task, solve_task};
 use hopper::solver::SolveStatus;
 use hopper::solver::ipm::IpmOptions;
 

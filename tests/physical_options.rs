@@ -9,10 +9,10 @@
 
 #![allow(clippy::needless_range_loop)]
 
+use hopper::app::pipeline::{Backend, SolveOutcome, default_native_options, solve_task};
 use hopper::model::{Actuation, Mode};
 use hopper::ocp::tasks::builtin;
 use hopper::ocp::{HopperNlp, Task, TaskOptions};
-use hopper::pipeline::{Backend, SolveOutcome, default_native_options, solve_task};
 use hopper::solver::SolveStatus;
 
 /// A bound counts as active within this distance (m, N, N·m or rad).
@@ -24,7 +24,9 @@ fn backends() -> Vec<Backend> {
     #[allow(unused_mut)]
     let mut b = vec![Backend::Native(default_native_options())];
     #[cfg(feature = "ipopt")]
-    b.push(Backend::Ipopt(hopper::pipeline::default_ipopt_options()));
+    b.push(Backend::Ipopt(
+        hopper::app::pipeline::default_ipopt_options(),
+    ));
     b
 }
 
@@ -47,7 +49,8 @@ fn solve(task: &Task, backend: &Backend) -> (SolveOutcome, HopperNlp) {
         outcome.result.status,
         outcome.result.iterations
     );
-    let report = hopper::verify::verify(&outcome.file, Default::default()).expect("verifiable");
+    let report =
+        hopper::app::verify::verify(&outcome.file, Default::default()).expect("verifiable");
     assert!(report.passed(), "{label}: verify {:?}", report.checks());
     let nlp = HopperNlp::new(task.clone()).expect("valid task");
     (outcome, nlp)
@@ -355,7 +358,7 @@ fn verify_fails_a_file_that_breaks_a_claimed_option() {
     for (name, options) in claims {
         let mut file = base.file.clone();
         file.options = options;
-        let report = hopper::verify::verify(&file, Default::default()).expect("verifiable");
+        let report = hopper::app::verify::verify(&file, Default::default()).expect("verifiable");
         assert!(!report.passed(), "{name}: a violated claim passes");
         let failed: Vec<&str> = report
             .checks()
@@ -367,7 +370,7 @@ fn verify_fails_a_file_that_breaks_a_claimed_option() {
     }
     let mut file = base.file.clone();
     file.params.actuation = "knee".into();
-    let report = hopper::verify::verify(&file, Default::default()).expect("verifiable");
+    let report = hopper::app::verify::verify(&file, Default::default()).expect("verifiable");
     let failed: Vec<&str> = report
         .checks()
         .into_iter()

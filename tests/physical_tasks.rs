@@ -5,11 +5,11 @@
 //!
 //! Both solvers converge on all four (IPOPT with `--features ipopt`) to the same optima.
 
+use hopper::app::pipeline::{Backend, default_native_options, solve_task};
 use hopper::io::SolutionFile;
 use hopper::model::{Actuation, Mode};
 use hopper::ocp::tasks::{PHYSICAL_TASKS, builtin, paper_counterpart};
 use hopper::ocp::{Scheme, Task, TaskOptions};
-use hopper::pipeline::{Backend, default_native_options, solve_task};
 use hopper::replay::replay_file;
 use hopper::sim::ContinuousOptions;
 use hopper::solver::SolveStatus;
@@ -36,7 +36,7 @@ fn assert_real(file: &SolutionFile) {
     let n = file.num_knots();
     assert_eq!(file.x_mid.as_ref().map(Vec::len), Some(n - 1));
     assert_eq!(file.nu.as_ref().map(Vec::len), Some(n - 1));
-    let report = hopper::verify::verify(file, Default::default()).expect("verifiable");
+    let report = hopper::app::verify::verify(file, Default::default()).expect("verifiable");
     assert!(report.passed(), "{}: {:?}", file.task, report.checks());
     assert!(
         report.replay_deviation.is_none(),
@@ -144,7 +144,7 @@ fn physical_hops_and_front_flip_are_real() {
 #[cfg(feature = "ipopt")]
 #[test]
 fn ipopt_plans_of_all_four_are_real_and_agree_with_native() {
-    let ipopt = Backend::Ipopt(hopper::pipeline::default_ipopt_options());
+    let ipopt = Backend::Ipopt(hopper::app::pipeline::default_ipopt_options());
     let native = Backend::Native(default_native_options());
     for name in PHYSICAL_TASKS {
         let task = builtin(name).expect("built in");

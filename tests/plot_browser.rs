@@ -15,7 +15,7 @@ use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
 use hopper::plot::animation_html::write_animation_html;
-use hopper::plot::report::{ReportEntry, write_report};
+use hopper::plot::report_page::{ReportEntry, write_report};
 use plot_support::{back_flip, leg, out_dir, vertical_hop};
 
 /// The browser: `$HOPPER_CHROMIUM`, else the first of chromium / chromium-browser /

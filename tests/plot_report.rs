@@ -2,7 +2,7 @@
 
 mod plot_support;
 
-use hopper::plot::report::{ReportEntry, write_report};
+use hopper::plot::report_page::{ReportEntry, write_report};
 use plot_support::{
     assert_self_contained, back_flip, decode_png, inline_svgs, out_dir, references, vertical_hop,
 };

@@ -3,11 +3,11 @@
 
 #![allow(clippy::needless_range_loop)]
 
+use hopper::app::pipeline::{Backend, default_native_options, solve_task};
 use hopper::io::{SolutionFile, diagnostics_of};
 use hopper::model::dynamics::{foot_velocity, impact, join_state};
 use hopper::model::{Actuation, Control, Mode, Params, State, kinematics, quantities};
 use hopper::ocp::tasks;
-use hopper::pipeline::{Backend, default_native_options, solve_task};
 use hopper::replay::{REPLAY_SOLVER_NAME, replay_file};
 use hopper::sim::continuous::{StepDynamics, stance_dynamics};
 use hopper::sim::{ContinuousOptions, ContinuousReplay, SimError, replay_continuous};

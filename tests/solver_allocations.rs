@@ -9,8 +9,8 @@
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::sync::atomic::{AtomicUsize, Ordering::Relaxed};
 
+use hopper::app::pipeline::default_native_options;
 use hopper::ocp::{HopperNlp, tasks};
-use hopper::pipeline::default_native_options;
 use hopper::solver::SolveStatus;
 use hopper::solver::ipm::{IpmOptions, IpmSolver, IterationRecord};
 

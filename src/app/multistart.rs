@@ -13,9 +13,9 @@ use rand_chacha::rand_core::{Rng, SeedableRng};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
+use crate::app::pipeline::{Backend, InitialGuess, SolveError, SolveOutcome, solve_task_from};
 use crate::model::Control;
 use crate::ocp::Task;
-use crate::pipeline::{Backend, InitialGuess, SolveError, SolveOutcome, solve_task_from};
 use crate::solver::SolveStatus;
 
 /// Control scale of the perturbation without a torque limit, N·m.

@@ -16,10 +16,10 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
+use crate::app::pipeline::{Backend, InitialGuess, SolveError, SolveOutcome, solve_task_from};
 use crate::io::SolutionFile;
 use crate::model::Mode;
 use crate::ocp::{OcpError, TaskDefinition};
-use crate::pipeline::{Backend, InitialGuess, SolveError, SolveOutcome, solve_task_from};
 use crate::solver::SolveStatus;
 
 /// Largest number of grid points of one sweep.

@@ -6,7 +6,7 @@ use std::process::ExitCode;
 
 use anyhow::Context;
 use clap::{Args, ValueEnum};
-use hopper::bench::{BenchConfig, BenchReport, HeapProbe, ScalingConfig, Solver};
+use hopper::app::bench::{BenchConfig, BenchReport, HeapProbe, ScalingConfig, Solver};
 use hopper::ocp::Task;
 use hopper::ocp::tasks::{BUILTIN_TASKS, builtin};
 
@@ -151,7 +151,7 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<ExitCode> {
     let config = args.config()?;
     let heap: &dyn HeapProbe = &counting_allocator::ALLOCATOR;
     let quiet = args.quiet;
-    let report = hopper::bench::run(&config, Some(heap), &mut |line| {
+    let report = hopper::app::bench::run(&config, Some(heap), &mut |line| {
         if !quiet {
             eprintln!("bench: {line}");
         }

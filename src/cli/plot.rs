@@ -5,8 +5,8 @@ use std::process::ExitCode;
 
 use anyhow::Context;
 use clap::Args;
+use hopper::app::pipeline::replay;
 use hopper::io::SolutionFile;
-use hopper::pipeline::replay;
 use hopper::plot::compare::write_solver_vs_simulator;
 use hopper::plot::figures::write_figures;
 

@@ -5,10 +5,10 @@ use std::process::ExitCode;
 
 use anyhow::Context;
 use clap::{Args, Parser};
+use hopper::app::html_report::{TaskSummary, solve_and_report};
+use hopper::app::pipeline::Backend;
 use hopper::ocp::Task;
 use hopper::ocp::tasks::{BUILTIN_TASKS, PHYSICAL_TASKS};
-use hopper::pipeline::Backend;
-use hopper::report::{TaskSummary, solve_and_report};
 
 use super::solve::{SolveArgs, SolverChoice};
 

@@ -5,9 +5,9 @@ use std::process::ExitCode;
 
 use anyhow::{Context, bail};
 use clap::Args;
+use hopper::app::pipeline::{Simulation, replay, simulate_task};
 use hopper::io::SolutionFile;
 use hopper::model::Control;
-use hopper::pipeline::{Simulation, replay, simulate_task};
 
 /// Simulate a task (zero controls) or replay a solution file's controls.
 #[derive(Debug, Args)]

@@ -5,10 +5,10 @@ use std::process::ExitCode;
 
 use anyhow::{Context, bail};
 use clap::{Args, ValueEnum};
+use hopper::app::pipeline::{Backend, SolveOutcome, solve_task};
 use hopper::io::csv::write_trajectory_csv;
 use hopper::ocp::Task;
 use hopper::ocp::tasks::BUILTIN_TASKS;
-use hopper::pipeline::{Backend, SolveOutcome, solve_task};
 use hopper::solver::SolveStatus;
 use hopper::solver::ipm::{IpmOptions, IterationRecord, MuStrategy};
 
@@ -71,7 +71,7 @@ pub struct SolveArgs {
     /// Largest unscaled constraint violation at convergence. PROBLEM.md §4 asks for 1e-8; the
     /// default is stricter so that the simulator's replay of the controls reproduces the
     /// states to 1e-6 even on the flips, whose flight amplifies residuals ~10⁵-fold.
-    #[arg(long, default_value_t = hopper::pipeline::DEFAULT_CONSTR_VIOL_TOL)]
+    #[arg(long, default_value_t = hopper::app::pipeline::DEFAULT_CONSTR_VIOL_TOL)]
     pub constr_viol_tol: f64,
     /// Largest unscaled dual infeasibility ‖∇f + Jᵀy − z‖∞ at convergence.
     #[arg(long, default_value_t = 1e-6)]

@@ -8,9 +8,9 @@ use std::sync::Mutex;
 
 use anyhow::Context;
 use clap::Args;
+use hopper::app::pipeline::{Backend, default_native_options};
 use hopper::app::sweep::{self, Axis, PointRecord};
 use hopper::io::csv::write_trajectory_csv;
-use hopper::pipeline::{Backend, default_native_options};
 use hopper::plot::sweep::{SweepFigure, SweepPanel, write_sweep_figure};
 use hopper::solver::SolveStatus;
 
@@ -61,7 +61,7 @@ fn backend(args: &SweepArgs) -> anyhow::Result<Backend> {
         SolverChoice::Ipopt => Ok(Backend::Ipopt(hopper::solver::ipopt::IpoptOptions {
             max_iter: u32::try_from(args.max_iter).context("--max-iter is too large for IPOPT")?,
             print_level: 0,
-            ..hopper::pipeline::default_ipopt_options()
+            ..hopper::app::pipeline::default_ipopt_options()
         })),
         #[cfg(not(feature = "ipopt"))]
         SolverChoice::Ipopt => anyhow::bail!(

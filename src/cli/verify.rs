@@ -4,8 +4,8 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use clap::Args;
+use hopper::app::verify::{VerifyTolerances, verify};
 use hopper::io::SolutionFile;
-use hopper::verify::{VerifyTolerances, verify};
 
 /// Re-evaluate a solution file independently of the solver that wrote it.
 #[derive(Debug, Args)]

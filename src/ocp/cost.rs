@@ -2,9 +2,9 @@
 //! `Σ_{k<N−1} [½ (x_k − r_k)ᵀ Q (x_k − r_k) + ½ u_kᵀ R u_k] + ½ (x_{N−1} − r_{N−1})ᵀ Q_N (x_{N−1} − r_{N−1})`.
 
 use crate::model::{Control, State};
+use crate::nlp::SparsityPattern;
 use crate::ocp::Task;
 use crate::ocp::layout::Layout;
-use crate::solver::SparsityPattern;
 
 /// The objective evaluated on a trajectory given as rows (states N, controls N−1).
 pub fn trajectory_cost(task: &Task, x: &[State], u: &[Control]) -> f64 {

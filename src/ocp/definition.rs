@@ -146,7 +146,7 @@ impl TaskDefinition {
     }
 
     /// Refuses a definition whose solve would need more than `available` bytes (when
-    /// known) by [`estimated_solve_bytes`], before anything of its size is allocated.
+    /// known) by [`estimated_solve_bytes`](Self::estimated_solve_bytes), before anything of its size is allocated.
     pub fn check_memory(&self, available: Option<u64>) -> Result<(), OcpError> {
         let needed = self.estimated_solve_bytes();
         match available {

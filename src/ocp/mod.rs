@@ -1,6 +1,6 @@
 //! Trajectory optimization (PROBLEM.md §4): a [`Task`] — knots, modes, reference, weights,
 //! boundary conditions — and its transcription into a sparse NLP that implements
-//! [`crate::solver::Nlp`].
+//! [`crate::nlp::Nlp`].
 
 mod constraints;
 pub mod cost;

@@ -1,4 +1,4 @@
-//! The transcribed task as an NLP ([`crate::solver::Nlp`]).
+//! The transcribed task as an NLP ([`crate::nlp::Nlp`]).
 //!
 //! Decision vector: [`Layout`]. Constraints, in this row order: the initial state, then per
 //! family over all steps: dynamics, contact, zero controls (pure-dynamics task), the goal,
@@ -10,6 +10,7 @@
 
 use crate::model::step::{ImplicitEuler, jacobian_pattern};
 use crate::model::{Control, Force, State};
+use crate::nlp::{EvalError, Nlp, SparsityPattern, StageStructure};
 use crate::ocp::constraints::hermite_simpson::{self, HermiteSimpson, var as hs_var};
 use crate::ocp::constraints::{
     ConstraintFamily, Contact, Dynamics, FootClearance, FrictionCone, GoalState, InitialState,
@@ -18,7 +19,6 @@ use crate::ocp::constraints::{
 use crate::ocp::cost::TrackingCost;
 use crate::ocp::layout::Layout;
 use crate::ocp::{OcpError, Scheme, StepKind, Task, Trajectory};
-use crate::solver::{EvalError, Nlp, SparsityPattern, StageStructure};
 
 /// A family with its place in the constraint vector and in the value arrays.
 struct Placed {

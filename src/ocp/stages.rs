@@ -1,6 +1,6 @@
 //! The time-stage structure of the transcription ([`StageStructure`]): which knot every
 //! variable and every constraint row belongs to, for the stage-structured KKT solver
-//! ([`BlockLdl`](crate::solver::ipm::kkt::BlockLdl)).
+//! (the solver's block-tridiagonal KKT factorization).
 //!
 //! Stage k is knot k (`0 ≤ k < N`). The variables of step k — the state x_k, the controls
 //! u_k, the contact force λ_k and the transcription's extras e_k (Hermite–Simpson's
@@ -17,8 +17,8 @@
 //! tridiagonal over the stages. A row without any Jacobian entry (none exists today)
 //! would take the stage of the row before it.
 
+use crate::nlp::{SparsityPattern, StageStructure};
 use crate::ocp::layout::Layout;
-use crate::solver::{SparsityPattern, StageStructure};
 
 /// The stage structure of a problem with decision-vector layout `layout`, `num_constraints`
 /// rows and constraint Jacobian structure `jacobian` (entries with row `≥ num_constraints`

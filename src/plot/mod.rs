@@ -10,7 +10,7 @@
 //!   (`solver_vs_simulator.svg` / `.png`); plan vs continuous replay (`replay.svg` / `.png`).
 //! - [`animation_gif`]: the leg as an animated GIF (`animation.gif`).
 //! - [`animation_html`]: the leg as an interactive HTML player (`animation.html`).
-//! - [`report`]: `index.html` with all of the above for several tasks.
+//! - [`report_page`]: `index.html` with all of the above for several tasks.
 //! - [`sweep`]: cost and diagnostics against a swept parameter (`sweep.svg` / `.png`).
 //!
 //! Conventions: time `t_k = k·h` in s; a step's control and contact force (`u_k`, `λ_k`) are
@@ -27,7 +27,7 @@ mod kinematics;
 mod markup;
 mod palette;
 mod panels;
-pub mod report;
+pub mod report_page;
 mod scene;
 mod series;
 mod style;

@@ -1,4 +1,5 @@
-//! Nonlinear-programming solvers. They see only the [`Nlp`] trait, never a hopper.
+//! Nonlinear-programming solvers. They see only the [`Nlp`] trait ([`crate::nlp`]), never a
+//! hopper.
 //!
 //! - [`ipm`]: the native primal-dual interior-point method (the default backend).
 //! - `ipopt` (cargo feature `ipopt`): the system IPOPT library through its C interface.
@@ -6,8 +7,7 @@
 pub mod ipm;
 #[cfg(feature = "ipopt")]
 pub mod ipopt;
-pub mod nlp;
-pub mod result;
 
-pub use nlp::{EvalError, Nlp, SparsityPattern, StageStructure};
-pub use result::{SolveResult, SolveStatus};
+/// The problem interface and the result type, re-exported from [`crate::nlp`] where they
+/// live (the solvers and the transcription both depend on that module, not on each other).
+pub use crate::nlp::{EvalError, Nlp, SolveResult, SolveStatus, SparsityPattern, StageStructure};

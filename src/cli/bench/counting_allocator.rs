@@ -9,7 +9,7 @@
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::sync::atomic::{AtomicUsize, Ordering::Relaxed};
 
-use hopper::bench::HeapProbe;
+use hopper::app::bench::HeapProbe;
 
 /// `System` with byte counters (requested sizes).
 pub struct CountingAllocator {

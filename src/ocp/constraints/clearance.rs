@@ -1,9 +1,9 @@
 //! Foot clearance (PROBLEM.md §6): `p_f,y(q_k) = y_k − ½l1 cos θ1_k ≥ 0` at every flight knot.
 
 use crate::model::Mode;
+use crate::nlp::SparsityPattern;
 use crate::ocp::constraints::ConstraintFamily;
 use crate::ocp::layout::Layout;
-use crate::solver::SparsityPattern;
 
 /// The foot stays above the ground in flight.
 pub(crate) struct FootClearance {

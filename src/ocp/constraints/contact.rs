@@ -8,10 +8,10 @@ use nalgebra::Vector2;
 use crate::model::contact::{pin_jacobian, pin_residual, pin_weighted_hessian};
 use crate::model::step::var;
 use crate::model::{Mode, Params};
+use crate::nlp::SparsityPattern;
 use crate::ocp::StepKind;
 use crate::ocp::constraints::ConstraintFamily;
 use crate::ocp::layout::Layout;
-use crate::solver::SparsityPattern;
 
 /// Jacobian columns of a pin row (step variables): c_x uses x_k, θ1_k, x_{k+1}, θ1_{k+1};
 /// c_y uses y_{k+1}, θ1_{k+1}.

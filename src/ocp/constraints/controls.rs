@@ -1,8 +1,8 @@
 //! `u_k = 0` for every step (the pure-dynamics task).
 
+use crate::nlp::SparsityPattern;
 use crate::ocp::constraints::ConstraintFamily;
 use crate::ocp::layout::Layout;
-use crate::solver::SparsityPattern;
 
 /// Zero controls.
 pub(crate) struct ZeroControls {

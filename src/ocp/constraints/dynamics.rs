@@ -2,9 +2,9 @@
 //! inverse-free form of [`crate::model::step`].
 
 use crate::model::step::{ImplicitEuler, StepPoint, Transcription};
+use crate::nlp::SparsityPattern;
 use crate::ocp::constraints::ConstraintFamily;
 use crate::ocp::layout::{Layout, lower};
-use crate::solver::SparsityPattern;
 
 /// The dynamics defects.
 pub(crate) struct Dynamics {

@@ -3,9 +3,9 @@
 //! stance knot and, under Hermite–Simpson, on the pinned-foot forces λ_c (§9).
 
 use crate::model::Mode;
+use crate::nlp::SparsityPattern;
 use crate::ocp::constraints::ConstraintFamily;
 use crate::ocp::layout::Layout;
-use crate::solver::SparsityPattern;
 
 /// Coulomb friction on a list of contact forces.
 pub(crate) struct FrictionCone {

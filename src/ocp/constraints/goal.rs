@@ -1,9 +1,9 @@
 //! The goal at the last knot: `x_{N−1}[i] = goal[i]` for the goal's components.
 
+use crate::nlp::SparsityPattern;
 use crate::ocp::Goal;
 use crate::ocp::constraints::ConstraintFamily;
 use crate::ocp::layout::Layout;
-use crate::solver::SparsityPattern;
 
 /// The terminal condition.
 pub(crate) struct GoalState {

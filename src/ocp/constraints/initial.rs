@@ -1,9 +1,9 @@
 //! `x_0 = x_init` (8 linear rows).
 
 use crate::model::State;
+use crate::nlp::SparsityPattern;
 use crate::ocp::constraints::ConstraintFamily;
 use crate::ocp::layout::Layout;
-use crate::solver::SparsityPattern;
 
 /// The initial-state condition.
 pub(crate) struct InitialState {

@@ -1,9 +1,9 @@
 //! The knee range (PROBLEM.md §6): `lo ≤ θ1_k − θ2_k ≤ hi` (rad) at every knot but knot 0
 //! (knot 0 is fixed by x_init).
 
+use crate::nlp::SparsityPattern;
 use crate::ocp::constraints::ConstraintFamily;
 use crate::ocp::layout::Layout;
-use crate::solver::SparsityPattern;
 
 /// Joint limits of the knee angle θ1 − θ2.
 pub(crate) struct KneeRange {

@@ -22,7 +22,7 @@ pub(crate) use goal::GoalState;
 pub(crate) use initial::InitialState;
 pub(crate) use knee_range::KneeRange;
 
-use crate::solver::SparsityPattern;
+use crate::nlp::SparsityPattern;
 
 /// One family of constraints `g_L ≤ g(w) ≤ g_U` over the decision vector `w`.
 ///

@@ -13,9 +13,9 @@ use crate::model::inverse_dynamics::{
     FootVelocity, InverseDynamics, PINNED_VARS, POINT_VARS, PinnedInverseDynamics, Point, col,
     foot_col,
 };
+use crate::nlp::SparsityPattern;
 use crate::ocp::constraints::ConstraintFamily;
 use crate::ocp::layout::lower;
-use crate::solver::SparsityPattern;
 
 /// The most local variables of any model.
 const MAX_VARS: usize = POINT_VARS;

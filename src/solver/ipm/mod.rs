@@ -33,7 +33,7 @@
 //! - `restoration`: the ℓ1 feasibility restoration phase, solved by the same method.
 //! - [`log`]: [`IterationRecord`], one row of IPOPT's iteration log.
 //!
-//! Sign convention (that of [`crate::solver::nlp`]): `∇f + Jᵀy − z_L + z_U = 0` at a
+//! Sign convention (that of [`crate::nlp`]): `∇f + Jᵀy − z_L + z_U = 0` at a
 //! solution, `z_L, z_U ≥ 0`; an inequality active at its upper bound has `y > 0`.
 //!
 //! Convergence is strict (the project's definition): unscaled ‖c‖∞ ≤ `constr_viol_tol`,

@@ -20,7 +20,7 @@ use super::restoration::RestorationBuffers;
 use super::workspace::{State, Workspace};
 use crate::solver::{Nlp, SolveResult, SolveStatus};
 
-/// A starting point for a re-solve, in the sign convention of [`crate::solver::nlp`].
+/// A starting point for a re-solve, in the sign convention of [`crate::nlp`].
 /// Slices have the problem's lengths (x, z: n; y: m). Missing multipliers are estimated as
 /// in a cold start.
 #[derive(Debug, Clone, Copy)]

@@ -13,13 +13,13 @@
 //! ```
 //!
 //! The problem is handed over as IPOPT's TNLP with exactly the conventions of
-//! [`crate::solver::nlp`]: the same Lagrangian L = f + yᵀg − z_Lᵀ(x − x_L) + z_Uᵀ(x − x_U)
+//! [`crate::nlp`]: the same Lagrangian L = f + yᵀg − z_Lᵀ(x − x_L) + z_Uᵀ(x − x_U)
 //! (IPOPT's `mult_g`, `mult_x_L`, `mult_x_U` are y, z_L, z_U without a change of sign),
 //! 0-based (C style) triplets, the lower triangle of the Hessian, always exact second
 //! derivatives. The patterns are read once per solve and copied into IPOPT on request.
 //!
 //! IPOPT's verdict is checked: the final point is evaluated again, unscaled, in this
-//! crate's measures ([`verify`]), and the status is mapped as [`status`] documents.
+//! crate's measures ([`recheck`]), and the status is mapped as [`status`] documents.
 //! Option choices that differ from IPOPT's defaults are listed in [`options`].
 //!
 //! What Ipopt 3.11.9 (Debian's) does that a caller would not expect, measured here:
@@ -30,7 +30,7 @@
 //!   true bound is multiplier × relaxation (the hops with foot clearance: 9.2e-6 at 1e-9).
 //!   Hence [`IpoptOptions::bound_relax_factor`] is 0 unless set.
 //! - For fixed variables (x_L = x_U, removed by `fixed_variable_treatment make_parameter`)
-//!   it returns `mult_x_L` = `mult_x_U` = 0; [`verify`] recomputes them.
+//!   it returns `mult_x_L` = `mult_x_U` = 0; [`recheck`] recomputes them.
 //! - It reads `ipopt.opt` from the working directory unless `option_file_name` is set to
 //!   `""`, and prints a banner unless `sb` is `yes` (both set here). A rejected option is
 //!   explained on stdout even at `print_level` 0.
@@ -45,9 +45,9 @@ pub mod error;
 mod ffi;
 pub mod options;
 mod problem;
+pub mod recheck;
 mod solver;
 pub mod status;
-pub mod verify;
 
 pub use error::IpoptError;
 pub use options::{IpoptOptions, MuStrategy, OptionValue, RawOption};

@@ -14,7 +14,7 @@
 //!
 //! IPOPT's scaled overall error is bounded by `tol`; its unscaled constraint violation,
 //! dual infeasibility and complementarity by the three other tolerances, which are the ones
-//! [`super::verify`] checks again on the final point.
+//! [`super::recheck`] checks again on the final point.
 
 use std::path::PathBuf;
 
@@ -103,7 +103,7 @@ pub struct IpoptOptions {
     /// bound by δ = factor × max(1, |bound|), and its final point may use the widened room.
     /// For variable bounds IPOPT projects the result back (`honor_original_bounds`); for
     /// constraints it does not, so an active inequality ends δ outside its bound, and its
-    /// complementarity against the true bound (what [`super::verify`] checks) is |y| · δ.
+    /// complementarity against the true bound (what [`super::recheck`] checks) is |y| · δ.
     /// Measured: IPOPT's default 1e-8 ends 2.5e-7 outside HS071's bound of 25; on the
     /// vertical hop with foot clearance (multiplier ≈ 9.2e3 N/m at the touchdown knot) even
     /// 1e-9 leaves a complementarity of 9.2e-6 > `compl_inf_tol`. No factor > 0 is safe for

@@ -8,8 +8,8 @@ use super::error::IpoptError;
 use super::ffi::Index;
 use super::options::IpoptOptions;
 use super::problem::{Bounds, Iterate, Problem};
+use super::recheck::residuals_or_infinite;
 use super::status::{ApplicationReturnStatus, Verification, map_status};
-use super::verify::residuals_or_infinite;
 use crate::solver::{Nlp, SolveResult, SparsityPattern};
 
 /// Serializes IPOPT solves within the process: MUMPS is not thread-safe, and Ipopt 3.11

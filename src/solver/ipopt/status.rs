@@ -1,7 +1,7 @@
 //! IPOPT's return codes and how they map onto [`SolveStatus`].
 //!
 //! IPOPT's own verdict is not taken on trust. A reported success is accepted only when the
-//! final point passes [`super::verify`]'s unscaled checks; the mapping is a pure function
+//! final point passes [`super::recheck`]'s unscaled checks; the mapping is a pure function
 //! ([`map_status`]) of IPOPT's code and those checks so that it can be tested without a solve.
 //!
 //! | IPOPT status | [`SolveStatus`] |

@@ -1,8 +1,8 @@
 //! What a benchmark run measures: the tasks, the solvers, the repetitions and the scaling
 //! study, and why a configuration or a run can fail.
 
+use crate::app::pipeline::{Backend, SolveError};
 use crate::ocp::Task;
-use crate::pipeline::{Backend, SolveError};
 
 /// An NLP backend that the benchmark can run, with its default options.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -35,7 +35,7 @@ impl Solver {
     pub fn backend(self, max_iter: Option<usize>) -> Backend {
         match self {
             Solver::Native => {
-                let defaults = crate::pipeline::default_native_options();
+                let defaults = crate::app::pipeline::default_native_options();
                 Backend::Native(crate::solver::ipm::IpmOptions {
                     max_iter: max_iter.unwrap_or(defaults.max_iter),
                     ..defaults
@@ -43,7 +43,7 @@ impl Solver {
             }
             #[cfg(feature = "ipopt")]
             Solver::Ipopt => {
-                let defaults = crate::pipeline::default_ipopt_options();
+                let defaults = crate::app::pipeline::default_ipopt_options();
                 let max_iter = max_iter.map_or(defaults.max_iter, |limit| {
                     u32::try_from(limit).unwrap_or(u32::MAX)
                 });

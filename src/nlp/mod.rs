@@ -22,11 +22,15 @@
 //! order. Entries that share a position are summed. The Hessian of the Lagrangian is given
 //! by its lower triangle only (`row ≥ col`).
 
+pub mod result;
+
+pub use result::{SolveResult, SolveStatus};
+
 use thiserror::Error;
 
 /// A failure to evaluate the problem at a point (for instance a non-finite value).
 /// Solvers treat it as a rejected trial point where they can, or stop with
-/// [`crate::solver::SolveStatus::NumericalFailure`].
+/// [`SolveStatus::NumericalFailure`].
 #[derive(Debug, Clone, PartialEq, Error)]
 #[error("NLP evaluation failed: {0}")]
 pub struct EvalError(pub String);
@@ -80,8 +84,7 @@ impl SparsityPattern {
 /// stage k (its earlier stage). The structure is useful to a KKT solver when every entry of
 /// the Jacobian and of the Hessian of the Lagrangian couples stages at most one apart: the
 /// KKT matrix is then block tridiagonal over the stages. Nothing here checks that; a solver
-/// that relies on it must (see
-/// [`BlockLdl`](crate::solver::ipm::kkt::BlockLdl)).
+/// that relies on it must (the solver's block-tridiagonal factorization does).
 #[derive(Debug, Clone, Default, PartialEq, Eq)]
 pub struct StageStructure {
     /// Stage index of every variable (length n).
@@ -103,7 +106,7 @@ impl StageStructure {
 
     /// The stage of every row of the reduced KKT matrix `[[W, Jᵀ], [J, −D]]` (variables
     /// first, then constraints): `variable_stage` followed by `constraint_stage`, the form
-    /// [`KktPattern::with_stages`](crate::solver::ipm::kkt::KktPattern::with_stages) takes.
+    /// the solver's stage-structured KKT pattern takes.
     pub fn kkt_stages(&self) -> Vec<usize> {
         self.variable_stage
             .iter()

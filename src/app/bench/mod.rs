@@ -3,16 +3,16 @@
 //! Two studies, each measured in one run so that the solvers share the machine's state:
 //!
 //! - **timing**: every task solved `repeat` times by every solver; the median wall time of
-//!   a solve (from the built task to the final iterate, [`crate::pipeline::solve_task`]),
+//!   a solve (from the built task to the final iterate, [`crate::app::pipeline::solve_task`]),
 //!   the time per iteration and the native/IPOPT ratios;
 //! - **scaling**: the vertical hop stretched to 75 · factor knots with h = 0.01 s / factor
 //!   ([`crate::ocp::tasks::stretched_vertical_hop`]): iterations, time per iteration and
 //!   the memory of a solve ([`memory`]).
 //!
 //! ```no_run
-//! use hopper::bench::{BenchConfig, ScalingConfig, Solver, run};
+//! use hopper::app::bench::{BenchConfig, ScalingConfig, Solver, run};
 //! use hopper::ocp::tasks::builtin;
-//! # fn demo() -> Result<(), hopper::bench::BenchError> {
+//! # fn demo() -> Result<(), hopper::app::bench::BenchError> {
 //! let config = BenchConfig {
 //!     tasks: builtin("vertical-hop").into_iter().collect(),
 //!     solvers: Solver::available(),
@@ -73,23 +73,23 @@
 
 mod config;
 pub mod memory;
-mod report;
+mod records;
 mod table;
 
 pub use config::{BenchConfig, BenchError, ScalingConfig, Solver};
 pub use memory::HeapProbe;
-pub use report::{
+pub use records::{
     BENCH_FORMAT, BenchReport, Ratio, ScalingReport, ScalingRow, ScalingRun, SolverTiming,
     TaskBench,
 };
 pub use table::{scaling_table, task_table};
 
+use crate::app::pipeline::{Backend, solve_task};
 use crate::ocp::tasks::stretched_vertical_hop;
 use crate::ocp::{HopperNlp, Task};
-use crate::pipeline::{Backend, solve_task};
 use crate::solver::Nlp;
 use memory::MemoryWindow;
-use report::median;
+use records::median;
 
 /// Runs both studies as `config` says; `progress` receives one line per measurement.
 ///

@@ -1,7 +1,7 @@
 //! The report job behind `hopper report`: solve tasks, replay each solution's controls
 //! through the continuous hybrid leg (PROBLEM.md §9, [`crate::replay`]) and, for an
 //! implicit-Euler plan, through the simulator (§3), and write the HTML report of
-//! [`crate::plot::report`] with every figure, animation and data file.
+//! [`crate::plot::report_page`] with every figure, animation and data file.
 //!
 //! A task that does not converge is still reported (its status shows on the page), and so is
 //! a replay that cannot be carried out (its reason shows); only a task that cannot be solved
@@ -10,11 +10,11 @@
 
 use std::path::{Path, PathBuf};
 
+use crate::app::pipeline::{Backend, SolveError, replay, solve_task};
 use crate::io::SolutionFile;
 use crate::ocp::{Scheme, Task};
-use crate::pipeline::{Backend, SolveError, replay, solve_task};
 use crate::plot::PlotError;
-use crate::plot::report::{ReportEntry, write_report};
+use crate::plot::report_page::{ReportEntry, write_report};
 use crate::replay::{Deviation, replay_file};
 use crate::sim::ContinuousOptions;
 use crate::solver::SolveStatus;

@@ -4,7 +4,7 @@
 //! reproduced from solution files, with each physical task of PROBLEM.md §6 shown beside the
 //! paper task of the same motion. Everything is written under one directory and referenced
 //! by relative paths, with the solution files themselves; nothing on the network.
-//! ([`crate::report`] is the job that solves and replays the tasks and calls this.)
+//! (The application's report job solves and replays the tasks and calls this.)
 //!
 //! - `facts`: the cells of the summary table and of each section's facts, and their
 //!   shading.

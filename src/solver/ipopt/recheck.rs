@@ -1,5 +1,5 @@
 //! Independent, unscaled checks of IPOPT's final point, in the sign convention of
-//! [`crate::solver::nlp`]: L = f + yᵀg − z_Lᵀ(x − x_L) + z_Uᵀ(x − x_U).
+//! [`crate::nlp`]: L = f + yᵀg − z_Lᵀ(x − x_L) + z_Uᵀ(x − x_U).
 //!
 //! - primal: the largest violation of g_L ≤ g(x) ≤ g_U and x_L ≤ x ≤ x_U;
 //! - dual: ‖∇f + Jᵀy − z_L + z_U‖∞;

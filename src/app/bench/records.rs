@@ -23,7 +23,7 @@ pub struct SolverTiming {
     pub runs: usize,
     /// Median wall time of a solve, s: from the built task to the final iterate (NLP
     /// construction, structure analysis and every iteration), as
-    /// [`crate::pipeline::SolveOutcome::solve_seconds`].
+    /// [`crate::app::pipeline::SolveOutcome::solve_seconds`].
     pub median_seconds: f64,
     /// Fastest solve, s.
     pub min_seconds: f64,

@@ -2,7 +2,7 @@
 
 use std::fmt::Write;
 
-use super::report::{BenchReport, Ratio, ScalingReport, SolverTiming, TaskBench};
+use super::records::{BenchReport, Ratio, ScalingReport, SolverTiming, TaskBench};
 
 const MIB: f64 = 1024.0 * 1024.0;
 

@@ -37,7 +37,7 @@ impl std::fmt::Display for SolveStatus {
 }
 
 /// The final iterate of a solve and how good it is, in the sign convention of
-/// [`crate::solver::nlp`].
+/// [`crate::nlp`].
 #[derive(Debug, Clone, PartialEq)]
 pub struct SolveResult {
     /// How the solve ended.

@@ -3,10 +3,10 @@
 //! recomputed from x and u against the file's claim, and, for an implicit-Euler file, the
 //! replay of its controls through the simulator (§3).
 
+use crate::app::pipeline::{PipelineError, replay};
 use crate::io::{SolutionFile, task_of, trajectory_of};
 use crate::ocp::cost::trajectory_cost;
 use crate::ocp::residuals::{self, Residuals};
-use crate::pipeline::{PipelineError, replay};
 
 /// Tolerances of [`verify`].
 #[derive(Debug, Clone, Copy, PartialEq)]
