@@ -7,6 +7,7 @@
 #   back-flip-{paper,physical}-{plan,replay}.gif
 #                                       the report's row of four: each plan and its continuous
 #                                       replay, on one scale
+#   sweep-low-friction.png              a 2-parameter sweep of examples/tasks/low-friction.toml
 # Usage: sh docs/pictures.sh   (from anywhere; builds hopper in release mode if needed)
 set -eu
 cd "$(dirname "$0")/.."
@@ -19,6 +20,8 @@ hopper solve back-flip-physical --out "$tmp/physical" --quiet --plot
 hopper animate "$tmp/physical/back-flip-physical/solution.json" --gif-width 400
 # The report exits 1 while a task does not converge; its pictures are written all the same.
 hopper report --out "$tmp/report" > "$tmp/report.log" || true
+hopper sweep examples/tasks/low-friction.toml --set friction=0.2:0.8:7 --set distance=0.1,0.2,0.3 \
+  --out "$tmp/sweep" --quiet
 mkdir -p docs/images
 cp "$tmp/seed/vertical-hop/trajectory.png" docs/images/vertical-hop.png
 cp "$tmp/seed/back-flip/solver_vs_simulator.png" docs/images/back-flip-solver-vs-simulator.png
@@ -28,4 +31,5 @@ cp "$tmp/report/back-flip/animation.gif" docs/images/back-flip-paper-plan.gif
 cp "$tmp/report/back-flip/replay.gif" docs/images/back-flip-paper-replay.gif
 cp "$tmp/report/back-flip-physical/animation.gif" docs/images/back-flip-physical-plan.gif
 cp "$tmp/report/back-flip-physical/replay.gif" docs/images/back-flip-physical-replay.gif
+cp "$tmp/sweep/low-friction-sweep/sweep.png" docs/images/sweep-low-friction.png
 ls -l docs/images

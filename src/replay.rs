@@ -10,7 +10,7 @@
 //! and the spread of angular momentum about the centre of mass over each planned flight in
 //! the replay and in the plan. A plan is *confirmed* when it passes [`ConfirmTolerances`].
 
-use crate::io::{SolutionFile, SolverRecord, diagnostics_of, task_of};
+use crate::io::{RecordStatus, SolutionFile, SolverRecord, diagnostics_of, task_of};
 use crate::model::{Actuation, Control, State};
 use crate::ocp::Scheme;
 use crate::ocp::cost::trajectory_cost;
@@ -126,7 +126,7 @@ pub struct ReplayReport {
     /// The actuation of the task.
     pub actuation: Actuation,
     /// The plan's `solver.name` and `solver.status`.
-    pub plan_solver: (String, String),
+    pub plan_solver: (String, RecordStatus),
     /// The replay's settings.
     pub options: ContinuousOptions,
     /// The largest deviations over all knots.
@@ -322,7 +322,7 @@ pub fn replay_file(
     replayed.params.scheme = Scheme::default();
     replayed.solver = SolverRecord {
         name: REPLAY_SOLVER_NAME.into(),
-        status: "simulated".into(),
+        status: crate::io::RecordStatus::Simulated,
         iterations: None,
         solve_seconds: None,
         cost: Some(trajectory_cost(&task, &replay.x, &replay.u)),
@@ -342,7 +342,7 @@ pub fn replay_file(
         task: file.task.clone(),
         knots: file.num_knots(),
         actuation: task.actuation,
-        plan_solver: (file.solver.name.clone(), file.solver.status.clone()),
+        plan_solver: (file.solver.name.clone(), file.solver.status),
         options: *options,
         deviation,
         landings,

@@ -213,7 +213,11 @@ fn a_two_parameter_sweep_writes_its_table_figure_and_points() {
     let lines: Vec<&str> = csv.lines().collect();
     assert_eq!(lines.len(), 7, "{csv}");
     assert!(lines[0].starts_with("point,apex,m2,status,iterations,cost"));
-    assert!(lines[1].starts_with("0,0.15,1,converged,"), "{}", lines[1]);
+    assert!(
+        lines[1].starts_with("0,0.15,1.0,converged,"),
+        "{}",
+        lines[1]
+    );
     assert!(
         lines[6].starts_with("5,0.25,1.5,converged,"),
         "{}",

@@ -10,7 +10,7 @@ use plot_support::{decode_png, out_dir, parse_svg, vertical_hop};
 fn comparison_overlays_the_replay_and_states_the_largest_gap() {
     let sol = vertical_hop();
     let mut replay = sol.clone();
-    replay.solver.status = "simulated".into();
+    replay.solver.status = hopper::io::RecordStatus::Simulated;
     // Drift the replay's θ2 linearly to 0.02 rad at the end, and λy by 1.5 N on one step.
     let n = replay.x.len();
     for (k, row) in replay.x.iter_mut().enumerate() {

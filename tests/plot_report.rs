@@ -18,10 +18,10 @@ fn dynamics() -> hopper::io::SolutionFile {
 fn report_holds_every_task_and_links_only_local_files_that_exist() {
     let dyn_sol = dynamics();
     let mut replay = dyn_sol.clone();
-    replay.solver.status = "simulated".into();
+    replay.solver.status = hopper::io::RecordStatus::Simulated;
     replay.x[10][2] += 1e-9;
     let mut flip = back_flip();
-    flip.solver.status = "max_iterations".into();
+    flip.solver.status = hopper::io::RecordStatus::MaxIterations;
     flip.options.unilateral = true;
     let entries = vec![
         ReportEntry {
@@ -300,7 +300,7 @@ fn physical_tasks_sit_beside_their_paper_counterparts_with_their_replays() {
     assert!(physical_replay.confirmed, "{:#?}", physical_replay.lines());
     let front = plot_support::hop("front-flip", 30, 50, 20, 0.375, -std::f64::consts::TAU);
     let mut front_physical = plot_support::replay_confirmed(&front, "front-flip-physical");
-    front_physical.solver.status = "max_iterations".into();
+    front_physical.solver.status = hopper::io::RecordStatus::MaxIterations;
     let front_physical_replay = replay_file(&front_physical, &options).unwrap();
     let lone_physical = plot_support::replay_confirmed(&vertical_hop(), "forward-hop-physical");
     let lone_replay = replay_file(&lone_physical, &options).unwrap();

@@ -545,3 +545,29 @@ fn a_bad_file_exits_with_status_2_and_one_line() {
     assert!(String::from_utf8_lossy(&out.stderr).contains("cannot read the task file"));
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// A well-formed task that no leg can do (a back flip with |τ| ≤ 1 N·m) is not an input
+/// error: it is solved, ends `infeasible` with exit status 1, and its last iterate is
+/// written with that status.
+#[test]
+fn an_impossible_task_is_solved_to_an_honest_infeasible() {
+    let dir = std::env::temp_dir().join(format!("hopper-test-impossible-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let mut def = definition("back-flip").unwrap();
+    def.name = "weak-back-flip".into();
+    def.options.torque_limit = Some([1.0, 1.0]);
+    let file = dir.join("weak.toml");
+    std::fs::write(&file, to_toml(&def)).unwrap();
+    let out = hopper(&[
+        "solve",
+        file.to_str().unwrap(),
+        "-q",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(1), "{out:?}");
+    let sol = hopper::io::SolutionFile::read(&dir.join("weak-back-flip/solution.json")).unwrap();
+    assert_eq!(sol.solver.status, hopper::io::RecordStatus::Infeasible);
+    assert!(sol.u.iter().flatten().all(|u| u.abs() <= 1.0 + 1e-9));
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -68,7 +68,7 @@ pub fn simulate_task(task: &Task, controls: &[Control]) -> Result<Simulation, Pi
     let violation = res.dynamics.max(res.contact).max(res.initial);
     let record = SolverRecord {
         name: "simulator".into(),
-        status: "simulated".into(),
+        status: crate::io::RecordStatus::Simulated,
         iterations: Some(rollout.newton_iterations),
         solve_seconds: None,
         cost: Some(trajectory_cost(task, &traj.x, &traj.u)),
@@ -276,7 +276,7 @@ pub fn solve_task_from(
     let res = residuals::evaluate(task, &traj);
     let record = SolverRecord {
         name: backend.name().into(),
-        status: result.status.as_str().into(),
+        status: result.status.into(),
         iterations: Some(result.iterations),
         solve_seconds: Some(solve_seconds),
         cost: Some(trajectory_cost(task, &traj.x, &traj.u)),

@@ -203,8 +203,14 @@ fn fmt_opt(v: Option<f64>) -> String {
     v.map_or("-".into(), |v| format!("{v:.6}"))
 }
 
+/// A number as the table writes it: exact, with an exponent where it is very small or
+/// large (Rust's shortest round-trip form).
+fn num(v: f64) -> String {
+    format!("{v:?}")
+}
+
 fn opt(v: Option<f64>) -> String {
-    v.map_or(String::new(), |v| format!("{v}"))
+    v.map_or(String::new(), num)
 }
 
 /// The table as CSV: a header, then one row per point.
@@ -218,8 +224,8 @@ fn table_csv(name: &str, axes: &[Axis], records: &[PointRecord]) -> String {
     );
     for r in records {
         let _ = write!(s, "{}", r.point);
-        for v in &r.values {
-            let _ = write!(s, ",{v}");
+        for &v in &r.values {
+            let _ = write!(s, ",{}", num(v));
         }
         let start = serde_json::to_value(r.start)
             .ok()
@@ -230,16 +236,16 @@ fn table_csv(name: &str, axes: &[Axis], records: &[PointRecord]) -> String {
             ",{},{},{},{},{},{},{},{},{},{},{},{},{},{name}-p{:04}/solution.json",
             r.status.as_str(),
             r.iterations,
-            r.cost,
-            r.max_constraint_violation,
-            r.dual_infeasibility,
-            r.solve_seconds,
+            num(r.cost),
+            num(r.max_constraint_violation),
+            num(r.dual_infeasibility),
+            num(r.solve_seconds),
             start,
             r.neighbour.map_or(String::new(), |n| n.to_string()),
             opt(r.min_stance_lambda_y),
             opt(r.min_flight_foot_height),
-            r.max_abs_torque[0],
-            r.max_abs_torque[1],
+            num(r.max_abs_torque[0]),
+            num(r.max_abs_torque[1]),
             opt(r.max_friction_ratio),
             r.point
         );

@@ -7,7 +7,8 @@ pub mod solution;
 pub use crate::ocp::Trajectory;
 pub use record::{diagnostics_of, solution_file, task_of, trajectory_of};
 pub use solution::{
-    ModeName, ParamsRecord, SOLUTION_FORMAT, SolutionFile, SolverRecord, WeightsRecord,
+    ModeName, ParamsRecord, RecordStatus, SOLUTION_FORMAT, SolutionFile, SolverRecord,
+    WeightsRecord,
 };
 
 use std::path::{Path, PathBuf};

@@ -13,6 +13,7 @@ use serde::{Deserialize, Serialize};
 use crate::io::IoError;
 use crate::model::Params;
 use crate::model::contact::Mode;
+use crate::nlp::SolveStatus;
 use crate::ocp::{Diagnostics, Scheme, TaskOptions};
 
 /// The value of the `format` field this version writes and reads.
@@ -98,13 +99,71 @@ pub struct WeightsRecord {
     pub qn: Vec<f64>,
 }
 
+/// `solver.status` of a solution file (PROBLEM.md §7): a solver's [`SolveStatus`], or
+/// `simulated` for the simulator's files.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum RecordStatus {
+    /// Primal and dual residuals within their tolerances.
+    Converged,
+    /// The iteration limit was reached first.
+    MaxIterations,
+    /// The constraints could not be satisfied.
+    Infeasible,
+    /// The iteration broke down.
+    NumericalFailure,
+    /// Written by the simulator (no optimization).
+    Simulated,
+}
+
+impl RecordStatus {
+    /// The name in the file.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            RecordStatus::Converged => "converged",
+            RecordStatus::MaxIterations => "max_iterations",
+            RecordStatus::Infeasible => "infeasible",
+            RecordStatus::NumericalFailure => "numerical_failure",
+            RecordStatus::Simulated => "simulated",
+        }
+    }
+
+    /// Whether the run ended well: converged, or a simulation.
+    pub fn is_ok(self) -> bool {
+        matches!(self, RecordStatus::Converged | RecordStatus::Simulated)
+    }
+}
+
+impl From<SolveStatus> for RecordStatus {
+    fn from(s: SolveStatus) -> Self {
+        match s {
+            SolveStatus::Converged => RecordStatus::Converged,
+            SolveStatus::MaxIterations => RecordStatus::MaxIterations,
+            SolveStatus::Infeasible => RecordStatus::Infeasible,
+            SolveStatus::NumericalFailure => RecordStatus::NumericalFailure,
+        }
+    }
+}
+
+impl std::fmt::Display for RecordStatus {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.as_str())
+    }
+}
+
+impl PartialEq<&str> for RecordStatus {
+    fn eq(&self, other: &&str) -> bool {
+        self.as_str() == *other
+    }
+}
+
 /// How the trajectory was obtained and how good it is.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct SolverRecord {
     /// Backend name: `native-ipm`, `ipopt` or `simulator`.
     pub name: String,
-    /// `converged`, `max_iterations`, `infeasible`, `numerical_failure`, or `simulated`.
-    pub status: String,
+    /// How the run that wrote the file ended.
+    pub status: RecordStatus,
     /// Iterations taken (Newton iterations summed over steps for the simulator).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub iterations: Option<usize>,

@@ -145,7 +145,7 @@ pub fn hop(
         },
         solver: SolverRecord {
             name: "native-ipm".into(),
-            status: "converged".into(),
+            status: hopper::io::RecordStatus::Converged,
             iterations: Some(17),
             solve_seconds: Some(0.004),
             cost: Some(123.4),

@@ -37,7 +37,7 @@ fn warn(flagged: bool) -> Option<&'static str> {
 
 /// Whether a solve's status is a success (`converged`, or `simulated` for a rollout).
 pub(super) fn status_ok(sol: &SolutionFile) -> bool {
-    matches!(sol.solver.status.as_str(), "converged" | "simulated")
+    sol.solver.status.is_ok()
 }
 
 /// The largest |Δθ1|, |Δθ2| of a replay, rad.
@@ -125,7 +125,10 @@ pub(super) fn fact_cells(entry: &ReportEntry) -> Result<String, PlotError> {
         .filter_map(|f| f.spread_relative)
         .reduce(f64::max);
     Ok([
-        cell(&escape_html(&s.status), (!status_ok(sol)).then_some("bad")),
+        cell(
+            &escape_html(s.status.as_str()),
+            (!status_ok(sol)).then_some("bad"),
+        ),
         cell(
             &s.iterations
                 .map(|i| i.to_string())

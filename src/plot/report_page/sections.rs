@@ -177,7 +177,7 @@ pub(super) fn task_section(
 /// converged) and cost.
 fn plan_caption(who: &str, entry: &ReportEntry) -> String {
     let sol = &entry.solution;
-    let status = escape_html(&sol.solver.status);
+    let status = escape_html(sol.solver.status.as_str());
     let status = if status_ok(sol) {
         status
     } else {
