@@ -72,16 +72,16 @@ fn front_flip_multistart_keeps_the_lowest_minimum_and_counts_the_others() {
     );
     for s in &ms.starts {
         let m = s.minimum.map(|i| &ms.minima[i]);
-        assert_eq!(m.is_some(), s.status == SolveStatus::Converged);
+        assert_eq!(m.is_some(), s.solve.converged());
         if let Some(m) = m {
-            assert!((s.cost - m.cost).abs() <= 1e-6 * m.cost);
+            assert!((s.solve.cost - m.cost).abs() <= 1e-6 * m.cost);
         }
     }
     // Deterministic: the same seed gives the same starts, whatever the threads did.
     let again = solve_multistart(&task, &backend, &o, &|_| {}).unwrap();
     let key = |v: &[hopper::app::multistart::StartRecord]| -> Vec<(SolveStatus, usize, u64)> {
         v.iter()
-            .map(|s| (s.status, s.iterations, s.cost.to_bits()))
+            .map(|s| (s.solve.status, s.solve.iterations, s.solve.cost.to_bits()))
             .collect()
     };
     assert_eq!(key(&ms.starts), key(&again.starts));

@@ -10,7 +10,7 @@
 
 use std::path::{Path, PathBuf};
 
-use crate::app::pipeline::{Backend, SolveError, replay, solve_task};
+use crate::app::pipeline::{Backend, SolveError, SolveSummary, replay, solve_task};
 use crate::io::SolutionFile;
 use crate::ocp::{Scheme, Task};
 use crate::plot::PlotError;
@@ -41,18 +41,8 @@ pub enum ReportError {
 pub struct TaskSummary {
     /// The task's name.
     pub task: String,
-    /// How the solve ended.
-    pub status: SolveStatus,
-    /// Solver iterations.
-    pub iterations: usize,
-    /// Objective of PROBLEM.md §4 at the solution.
-    pub cost: f64,
-    /// Largest residual of the §2/§4 conditions at the solution.
-    pub max_constraint_violation: f64,
-    /// ‖∇f + Jᵀy − z‖∞ at the solution.
-    pub dual_infeasibility: f64,
-    /// Wall time of the solve, s.
-    pub solve_seconds: f64,
+    /// Its solve.
+    pub solve: SolveSummary,
     /// Largest |x_replay − x| over every knot and all eight state components (m, rad, m/s,
     /// rad/s) of the simulator's replay of the solution's controls, or why the replay failed;
     /// `None` for a Hermite–Simpson plan, which has no such replay (the simulator integrates
@@ -75,7 +65,7 @@ pub struct ContinuousVerdict {
 impl TaskSummary {
     /// Whether the solve converged (PROBLEM.md §4's tolerances, as the backend applied them).
     pub fn converged(&self) -> bool {
-        self.status == SolveStatus::Converged
+        self.solve.converged()
     }
 }
 
@@ -153,12 +143,7 @@ pub fn solve_and_report(
         }
         let summary = TaskSummary {
             task: task.name.clone(),
-            status: outcome.result.status,
-            iterations: outcome.result.iterations,
-            cost: outcome.file.solver.cost.unwrap_or(f64::NAN),
-            max_constraint_violation: outcome.residuals.max(),
-            dual_infeasibility: outcome.result.dual_infeasibility,
-            solve_seconds: outcome.solve_seconds,
+            solve: outcome.summary(),
             replay_deviation: simulated
                 .as_ref()
                 .map(|r| r.as_ref().map(|(_, d)| *d).map_err(Clone::clone)),

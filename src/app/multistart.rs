@@ -13,10 +13,11 @@ use rand_chacha::rand_core::{Rng, SeedableRng};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
-use crate::app::pipeline::{Backend, InitialGuess, SolveError, SolveOutcome, solve_task_from};
+use crate::app::pipeline::{
+    Backend, InitialGuess, SolveError, SolveOutcome, SolveSummary, solve_task_from,
+};
 use crate::model::Control;
 use crate::ocp::Task;
-use crate::solver::SolveStatus;
 
 /// Control scale of the perturbation without a torque limit, N·m.
 pub const DEFAULT_CONTROL_SCALE: f64 = 50.0;
@@ -50,16 +51,9 @@ impl Default for MultiStartOptions {
 pub struct StartRecord {
     /// Start index (0: the reference guess).
     pub start: usize,
-    /// How its solve ended.
-    pub status: SolveStatus,
-    /// Iterations.
-    pub iterations: usize,
-    /// Cost of its final iterate (PROBLEM.md §4).
-    pub cost: f64,
-    /// Largest constraint residual of its final iterate.
-    pub max_constraint_violation: f64,
-    /// Wall time of its solve, s.
-    pub solve_seconds: f64,
+    /// Its solve.
+    #[serde(flatten)]
+    pub solve: SolveSummary,
     /// Index into [`MultiStartOutcome::minima`] of the minimum it converged to.
     pub minimum: Option<usize>,
 }
@@ -92,10 +86,7 @@ pub struct MultiStartOutcome {
 impl MultiStartOutcome {
     /// Number of converged starts.
     pub fn converged(&self) -> usize {
-        self.starts
-            .iter()
-            .filter(|s| s.status == SolveStatus::Converged)
-            .count()
+        self.starts.iter().filter(|s| s.solve.converged()).count()
     }
 }
 
@@ -154,11 +145,7 @@ pub fn solve_multistart(
         let outcome = solve_task_from(task, backend, Some(&guess), None)?;
         let record = StartRecord {
             start,
-            status: outcome.result.status,
-            iterations: outcome.result.iterations,
-            cost: outcome.file.solver.cost.unwrap_or(f64::NAN),
-            max_constraint_violation: outcome.residuals.max(),
-            solve_seconds: outcome.solve_seconds,
+            solve: outcome.summary(),
             minimum: None,
         };
         progress(&record);
@@ -192,17 +179,18 @@ pub fn solve_multistart(
 /// and records each start's minimum.
 fn assign_minima(records: &mut [StartRecord]) -> Vec<LocalMinimum> {
     let mut order: Vec<usize> = (0..records.len())
-        .filter(|&i| records[i].status == SolveStatus::Converged && records[i].cost.is_finite())
+        .filter(|&i| records[i].solve.converged() && records[i].solve.cost.is_finite())
         .collect();
     order.sort_by(|&a, &b| {
         records[a]
+            .solve
             .cost
-            .total_cmp(&records[b].cost)
+            .total_cmp(&records[b].solve.cost)
             .then(records[a].start.cmp(&records[b].start))
     });
     let mut minima: Vec<LocalMinimum> = Vec::new();
     for i in order {
-        let cost = records[i].cost;
+        let cost = records[i].solve.cost;
         let same = minima.last().is_some_and(|m| {
             (cost - m.cost).abs() <= SAME_MINIMUM_RELATIVE * m.cost.abs().max(1.0)
         });

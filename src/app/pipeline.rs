@@ -2,6 +2,8 @@
 //! solution file's controls, and (with [`crate::solver`]) solve a task into a solution file.
 //! The CLI only parses arguments, calls these and prints.
 
+use serde::{Deserialize, Serialize};
+
 use crate::io::{SolutionFile, SolverRecord, Trajectory, solution_file, task_of};
 use crate::model::{Control, quantities};
 use crate::ocp::cost::trajectory_cost;
@@ -164,6 +166,30 @@ pub enum SolveError {
     Ipopt(#[from] crate::solver::ipopt::IpoptError),
 }
 
+/// The figures of merit of one solve, as the jobs tabulate them.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct SolveSummary {
+    /// How the solve ended.
+    pub status: crate::solver::SolveStatus,
+    /// Solver iterations.
+    pub iterations: usize,
+    /// Cost of PROBLEM.md §4 at the final iterate.
+    pub cost: f64,
+    /// Largest residual of the §2/§4 conditions at the final iterate.
+    pub max_constraint_violation: f64,
+    /// ‖∇f + Jᵀy − z‖∞ at the final iterate.
+    pub dual_infeasibility: f64,
+    /// Wall time of the solve, s.
+    pub solve_seconds: f64,
+}
+
+impl SolveSummary {
+    /// Whether the solve converged.
+    pub fn converged(&self) -> bool {
+        self.status == crate::solver::SolveStatus::Converged
+    }
+}
+
 /// A solved task.
 #[derive(Debug, Clone)]
 pub struct SolveOutcome {
@@ -176,6 +202,20 @@ pub struct SolveOutcome {
     /// Wall time from the built task to the final iterate (NLP construction, structure
     /// analysis and every iteration; no printing, no files), s.
     pub solve_seconds: f64,
+}
+
+impl SolveOutcome {
+    /// The solve's figures of merit.
+    pub fn summary(&self) -> SolveSummary {
+        SolveSummary {
+            status: self.result.status,
+            iterations: self.result.iterations,
+            cost: self.file.solver.cost.unwrap_or(f64::NAN),
+            max_constraint_violation: self.residuals.max(),
+            dual_infeasibility: self.result.dual_infeasibility,
+            solve_seconds: self.solve_seconds,
+        }
+    }
 }
 
 /// An initial guess of the primal trajectory (N states, N−1 controls and forces); the

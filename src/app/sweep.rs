@@ -16,7 +16,9 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
-use crate::app::pipeline::{Backend, InitialGuess, SolveError, SolveOutcome, solve_task_from};
+use crate::app::pipeline::{
+    Backend, InitialGuess, SolveError, SolveOutcome, SolveSummary, solve_task_from,
+};
 use crate::io::SolutionFile;
 use crate::model::Mode;
 use crate::ocp::{OcpError, TaskDefinition};
@@ -268,18 +270,9 @@ pub struct PointRecord {
     pub point: usize,
     /// The value of every axis.
     pub values: Vec<f64>,
-    /// How its solve ended.
-    pub status: SolveStatus,
-    /// Iterations (of the solve kept; a retry's own).
-    pub iterations: usize,
-    /// Cost of the final iterate.
-    pub cost: f64,
-    /// Largest constraint residual of the final iterate.
-    pub max_constraint_violation: f64,
-    /// Dual infeasibility of the final iterate.
-    pub dual_infeasibility: f64,
-    /// Wall time of its solves (a retry included), s.
-    pub solve_seconds: f64,
+    /// The solve kept (a retry's own, its time including the warm start's).
+    #[serde(flatten)]
+    pub solve: SolveSummary,
     /// How it was started.
     pub start: StartKind,
     /// The neighbour it was warm-started from.
@@ -400,11 +393,8 @@ pub fn run(
                 values: describe(axes, &point_values(axes, &coordinates(axes, point))),
                 source,
             })?;
-            let from = neighbour(axes, point).filter(|&n| {
-                solved[n]
-                    .as_ref()
-                    .is_some_and(|(r, _)| r.status == SolveStatus::Converged)
-            });
+            let from = neighbour(axes, point)
+                .filter(|&n| solved[n].as_ref().is_some_and(|(r, _)| r.solve.converged()));
             let guess = from
                 .and_then(|n| solved[n].as_ref())
                 .and_then(|(_, file)| InitialGuess::from_file(file, &task));
@@ -431,12 +421,10 @@ pub fn run(
             let record = PointRecord {
                 point,
                 values: point_values(axes, &coordinates(axes, point)),
-                status: outcome.result.status,
-                iterations: outcome.result.iterations,
-                cost: outcome.file.solver.cost.unwrap_or(f64::NAN),
-                max_constraint_violation: outcome.residuals.max(),
-                dual_infeasibility: outcome.result.dual_infeasibility,
-                solve_seconds: seconds,
+                solve: SolveSummary {
+                    solve_seconds: seconds,
+                    ..outcome.summary()
+                },
                 start,
                 neighbour: guess.as_ref().and(from),
                 min_stance_lambda_y: d.and_then(|d| d.min_stance_lambda_y),

@@ -133,11 +133,11 @@ fn print_summary(s: &TaskSummary) {
     println!(
         "{:<21} status {:<17} iterations {:>4}  cost {:>14.6}  max constraint {:.2e}  max dual {:.2e}  {continuous}  {simulator}",
         s.task,
-        s.status.as_str(),
-        s.iterations,
-        s.cost,
-        s.max_constraint_violation,
-        s.dual_infeasibility,
+        s.solve.status.as_str(),
+        s.solve.iterations,
+        s.solve.cost,
+        s.solve.max_constraint_violation,
+        s.solve.dual_infeasibility,
     );
 }
 

@@ -256,10 +256,10 @@ fn multistart(
             println!(
                 "  start {:>4}  {:<17} {:>5} iterations  cost {:>14.6}  {:.2} s",
                 r.start,
-                r.status.as_str(),
-                r.iterations,
-                r.cost,
-                r.solve_seconds
+                r.solve.status.as_str(),
+                r.solve.iterations,
+                r.solve.cost,
+                r.solve.solve_seconds
             );
         }
     })

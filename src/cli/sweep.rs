@@ -12,7 +12,6 @@ use hopper::app::pipeline::{Backend, default_native_options};
 use hopper::app::sweep::{self, Axis, PointRecord};
 use hopper::io::csv::write_trajectory_csv;
 use hopper::plot::sweep::{SweepFigure, SweepPanel, write_sweep_figure};
-use hopper::solver::SolveStatus;
 
 use super::solve::SolverChoice;
 
@@ -125,9 +124,9 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<ExitCode> {
             "point {:>4} ({}): {} in {} iterations, cost {:.6}",
             record.point,
             sweep::describe(&axes, &record.values),
-            record.status.as_str(),
-            record.iterations,
-            record.cost
+            record.solve.status.as_str(),
+            record.solve.iterations,
+            record.solve.cost
         );
         match &bar {
             Some(bar) => {
@@ -144,10 +143,7 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<ExitCode> {
     if let Some(e) = write_errors.lock().ok().and_then(|e| e.first().cloned()) {
         anyhow::bail!("{e}");
     }
-    let converged = records
-        .iter()
-        .filter(|r| r.status == SolveStatus::Converged)
-        .count();
+    let converged = records.iter().filter(|r| r.solve.converged()).count();
     let csv = dir.join("sweep.csv");
     hopper::io::write_text(&csv, &table_csv(&base.name, &axes, &records))?;
     let jsonl = dir.join("sweep.jsonl");
@@ -176,15 +172,15 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<ExitCode> {
         fmt_opt(
             records
                 .iter()
-                .filter(|r| r.status == SolveStatus::Converged)
-                .map(|r| r.cost)
+                .filter(|r| r.solve.converged())
+                .map(|r| r.solve.cost)
                 .reduce(f64::min)
         ),
         fmt_opt(
             records
                 .iter()
-                .filter(|r| r.status == SolveStatus::Converged)
-                .map(|r| r.cost)
+                .filter(|r| r.solve.converged())
+                .map(|r| r.solve.cost)
                 .reduce(f64::max)
         ),
     );
@@ -234,12 +230,12 @@ fn table_csv(name: &str, axes: &[Axis], records: &[PointRecord]) -> String {
         let _ = writeln!(
             s,
             ",{},{},{},{},{},{},{},{},{},{},{},{},{},{name}-p{:04}/solution.json",
-            r.status.as_str(),
-            r.iterations,
-            num(r.cost),
-            num(r.max_constraint_violation),
-            num(r.dual_infeasibility),
-            num(r.solve_seconds),
+            r.solve.status.as_str(),
+            r.solve.iterations,
+            num(r.solve.cost),
+            num(r.solve.max_constraint_violation),
+            num(r.solve.dual_infeasibility),
+            num(r.solve.solve_seconds),
             start,
             r.neighbour.map_or(String::new(), |n| n.to_string()),
             opt(r.min_stance_lambda_y),
@@ -292,7 +288,7 @@ fn figure(name: &str, axes: &[Axis], records: &[PointRecord], converged: usize) 
                 };
                 let points = records
                     .iter()
-                    .filter(|r| &group(r) == g && (all || r.status == SolveStatus::Converged))
+                    .filter(|r| &group(r) == g && (all || r.solve.converged()))
                     .filter_map(|r| value(r).map(|v| (r.values[0], v)))
                     .collect();
                 (label, points)
@@ -310,9 +306,11 @@ fn figure(name: &str, axes: &[Axis], records: &[PointRecord], converged: usize) 
         ),
         x_desc: axes[0].name.clone(),
         panels: vec![
-            panel("cost (converged points)", "cost", false, &|r| Some(r.cost)),
+            panel("cost (converged points)", "cost", false, &|r| {
+                Some(r.solve.cost)
+            }),
             panel("iterations (every point)", "iterations", true, &|r| {
-                Some(r.iterations as f64)
+                Some(r.solve.iterations as f64)
             }),
             panel(
                 "largest |u| over both controls",
