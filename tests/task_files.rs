@@ -571,3 +571,40 @@ fn an_impossible_task_is_solved_to_an_honest_infeasible() {
     assert!(sol.u.iter().flatten().all(|u| u.abs() <= 1.0 + 1e-9));
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// `simulate` and `report --tasks` take task files as `solve` does.
+#[test]
+fn simulate_and_report_take_task_files() {
+    let dir = std::env::temp_dir().join(format!("hopper-test-filejobs-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let mut def = definition("dynamics").unwrap();
+    def.name = "short-pendulum".into();
+    def.description = "the pure-dynamics check, 20 knots".into();
+    def.phases[0].knots = 20;
+    let file = dir.join("short.toml");
+    std::fs::write(&file, to_toml(&def)).unwrap();
+    let out = hopper(&[
+        "simulate",
+        file.to_str().unwrap(),
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert!(out.status.success(), "{out:?}");
+    let sim = hopper::io::SolutionFile::read(&dir.join("short-pendulum/simulation.json")).unwrap();
+    assert_eq!(sim.x.len(), 20);
+    let report = dir.join("report");
+    let out = hopper(&[
+        "report",
+        "--tasks",
+        &format!("{},vertical-hop", file.display()),
+        "--out",
+        report.to_str().unwrap(),
+    ]);
+    assert!(out.status.success(), "{out:?}");
+    let index = std::fs::read_to_string(report.join("index.html")).unwrap();
+    assert!(index.contains("short-pendulum"));
+    assert!(index.contains("the pure-dynamics check, 20 knots"));
+    assert!(report.join("short-pendulum/solution.json").exists());
+    assert!(!report.join("back-flip").exists());
+    std::fs::remove_dir_all(&dir).ok();
+}
