@@ -100,7 +100,7 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<ExitCode> {
         let bar = indicatif::ProgressBar::new(total as u64);
         bar.set_style(
             indicatif::ProgressStyle::with_template(
-                "{bar:40} {pos}/{len} points  {elapsed_precise} (eta {eta})  {msg}",
+                "{bar:30} {pos}/{len} points {elapsed_precise} eta {eta}  {wide_msg}",
             )
             .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
         );
