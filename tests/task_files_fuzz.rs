@@ -50,46 +50,6 @@ fn seed_text() -> String {
     to_toml(&def)
 }
 
-/// Replacements that hit the validation: odd numbers, other types, other modes.
-const TOKENS: &[&str] = &[
-    "0",
-    "-1",
-    "1e308",
-    "-1e308",
-    "nan",
-    "inf",
-    "-inf",
-    "0.0",
-    "1e-300",
-    "99999999999999999999",
-    "18446744073709551615",
-    "4000000",
-    "\"flight\"",
-    "\"stance\"",
-    "\"knee\"",
-    "\"hermite-simpson\"",
-    "true",
-    "false",
-    "[]",
-    "[1, 2]",
-    "[0, 0, 0, 0, 0, 0, 0, 0]",
-    "{}",
-    "\"\"",
-    "[[phase]]",
-    "[model]",
-    "[options]",
-    "=",
-    "\n",
-    "#",
-    "\"",
-    "'",
-    "mode = \"flight\"",
-    "knots = 1",
-    "goal = false",
-    "zero_controls = true",
-    "x_init = [0, 0.5, 0, 0, 0, 0, 0, 0]",
-];
-
 /// Values for `key = value` lines: odd numbers, other types, other names.
 const VALUES: &[&str] = &[
     "0",
@@ -126,9 +86,34 @@ const VALUES: &[&str] = &[
     "\"x\"",
 ];
 
+/// Structural replacements: headers, keys, stray syntax.
+const STRUCTURE: &[&str] = &[
+    "[[phase]]",
+    "[model]",
+    "[options]",
+    "=",
+    "\n",
+    "#",
+    "\"",
+    "'",
+    "mode = \"flight\"",
+    "knots = 1",
+    "goal = false",
+    "zero_controls = true",
+    "x_init = [0, 0.5, 0, 0, 0, 0, 0, 0]",
+];
+
+/// Replacement `t` of [`Mutation::Replace`]: a value or a piece of structure.
+fn token(t: usize) -> &'static str {
+    VALUES
+        .get(t)
+        .copied()
+        .unwrap_or_else(|| STRUCTURE[(t - VALUES.len()) % STRUCTURE.len()])
+}
+
 #[derive(Debug, Clone)]
 enum Mutation {
-    /// Replace the token at a byte position (rounded to a char boundary) by one of `TOKENS`.
+    /// Replace the token at a byte position (rounded to a char boundary) by [`token`]`(t)`.
     Replace(usize, usize),
     /// Delete a range of bytes.
     Delete(usize, usize),
@@ -143,7 +128,8 @@ enum Mutation {
 fn mutation() -> impl Strategy<Value = Mutation> {
     prop_oneof![
         6 => (any::<usize>(), 0..VALUES.len()).prop_map(|(l, t)| Mutation::Value(l, t)),
-        1 => (any::<usize>(), 0..TOKENS.len()).prop_map(|(p, t)| Mutation::Replace(p, t)),
+        1 => (any::<usize>(), 0..VALUES.len() + STRUCTURE.len())
+            .prop_map(|(p, t)| Mutation::Replace(p, t)),
         1 => (any::<usize>(), 1usize..40).prop_map(|(p, n)| Mutation::Delete(p, n)),
         1 => any::<usize>().prop_map(Mutation::DuplicateLine),
         1 => (any::<usize>(), any::<char>()).prop_map(|(p, c)| Mutation::Insert(p, c)),
@@ -166,7 +152,7 @@ fn apply(text: &mut String, m: &Mutation) {
                 .find(|c: char| c.is_whitespace() || c == ',' || c == ']')
                 .map_or(text.len(), |e| start + e.max(1).min(text.len() - start));
             let end = boundary(text, end.max(start));
-            text.replace_range(start..end, TOKENS[t]);
+            text.replace_range(start..end, token(t));
         }
         Mutation::Delete(p, n) => {
             let start = boundary(text, p);
