@@ -2,9 +2,9 @@
 
 use std::f64::consts::{FRAC_PI_2, FRAC_PI_4, PI, TAU};
 
-use crate::model::{Actuation, Mode, Params, State};
+use crate::model::{Actuation, Params, State};
 use crate::ocp::definition::TaskDefinition;
-use crate::ocp::schedule::{self, Phase};
+use crate::ocp::schedule::Phase;
 use crate::ocp::task::{Task, TaskOptions, Weights};
 use crate::ocp::{OcpError, Scheme};
 
@@ -96,32 +96,6 @@ impl Maneuver {
             Phase::flight(self.flight, self.apex, self.distance, self.rotation),
             Phase::stance(self.stance_after),
         ]
-    }
-
-    /// The mode schedule: stance, flight, stance.
-    pub fn modes(&self) -> Vec<Mode> {
-        schedule::modes(&self.phases())
-    }
-
-    /// The goal state: x_init shifted by the distance in x and rotated by the rotation.
-    pub fn goal_state(&self, x_init: &State) -> State {
-        schedule::last_pose(&self.phases(), x_init)
-    }
-
-    /// The reference of PROBLEM.md §5 at time step `h`.
-    pub fn reference(&self, x_init: &State, h: f64) -> Vec<State> {
-        schedule::reference(&self.phases(), x_init, h)
-    }
-
-    /// The same maneuver with every phase `factor` times as many knots (and `h` divided by
-    /// `factor` where it is used), for scaling studies.
-    pub fn stretched(&self, factor: usize) -> Self {
-        Self {
-            stance_before: self.stance_before * factor,
-            flight: self.flight * factor,
-            stance_after: self.stance_after * factor,
-            ..*self
-        }
     }
 
     /// The definition of this maneuver from the standing state with default weights, the
