@@ -244,23 +244,27 @@ impl InitialGuess {
     /// The states, controls and forces of a solution file (to start from a solved
     /// neighbour); `None` if its sizes are not those of `task`.
     pub fn from_file(file: &SolutionFile, task: &Task) -> Option<Self> {
+        let traj = crate::io::trajectory_of(file);
+        let guess = Self {
+            x: traj.x,
+            u: traj.u,
+            lambda: traj.lambda,
+        };
+        guess.check(task).ok().map(|()| guess)
+    }
+
+    /// Checks that the guess has the task's N states and N − 1 controls and forces.
+    fn check(&self, task: &Task) -> Result<(), SolveError> {
         let (n, steps) = (task.num_knots(), task.num_steps());
-        if file.x.len() != n || file.u.len() != steps || file.lambda.len() != steps {
-            return None;
+        if self.x.len() != n || self.u.len() != steps || self.lambda.len() != steps {
+            return Err(SolveError::Guess(format!(
+                "the initial guess has {} states, {} controls and {} forces; the task needs {n}, {steps} and {steps}",
+                self.x.len(),
+                self.u.len(),
+                self.lambda.len()
+            )));
         }
-        Some(Self {
-            x: file
-                .x
-                .iter()
-                .map(|r| crate::model::State::from(*r))
-                .collect(),
-            u: file.u.iter().map(|r| Control::from(*r)).collect(),
-            lambda: file
-                .lambda
-                .iter()
-                .map(|r| crate::model::Force::from(*r))
-                .collect(),
-        })
+        Ok(())
     }
 }
 
@@ -288,15 +292,7 @@ pub fn solve_task_from(
     let start = std::time::Instant::now();
     let mut nlp = crate::ocp::HopperNlp::new(task.clone())?;
     if let Some(g) = guess {
-        let (n, steps) = (task.num_knots(), task.num_steps());
-        if g.x.len() != n || g.u.len() != steps || g.lambda.len() != steps {
-            return Err(SolveError::Guess(format!(
-                "the initial guess has {} states, {} controls and {} forces; the task needs {n}, {steps} and {steps}",
-                g.x.len(),
-                g.u.len(),
-                g.lambda.len()
-            )));
-        }
+        g.check(task)?;
         nlp.set_initial_trajectory(&g.x, &g.u, &g.lambda);
     }
     let result = match backend {
