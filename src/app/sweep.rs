@@ -21,7 +21,7 @@ use crate::app::pipeline::{
 };
 use crate::io::SolutionFile;
 use crate::model::Mode;
-use crate::ocp::{OcpError, TaskDefinition};
+use crate::ocp::{OcpError, Task, TaskDefinition};
 use crate::solver::SolveStatus;
 
 /// Largest number of grid points of one sweep.
@@ -287,22 +287,19 @@ pub struct PointRecord {
     pub max_friction_ratio: Option<f64>,
 }
 
-/// The definitions of all grid points, row-major (the last axis fastest), checked.
+/// The tasks of all grid points, row-major (the last axis fastest), each named
+/// `NAME-pIIII`.
 ///
 /// # Errors
 /// [`SweepError::Point`] for the first point whose task is invalid, before anything is
 /// solved; [`SweepError::Spec`] for a grid of more than [`MAX_POINTS`] points.
-pub fn grid(base: &TaskDefinition, axes: &[Axis]) -> Result<Vec<TaskDefinition>, SweepError> {
+pub fn grid(base: &TaskDefinition, axes: &[Axis]) -> Result<Vec<Task>, SweepError> {
     let total = axes
         .iter()
         .try_fold(1usize, |n, a| n.checked_mul(a.values.len()))
         .filter(|&n| n <= MAX_POINTS)
         .ok_or_else(|| SweepError::Spec {
-            spec: axes
-                .iter()
-                .map(|a| a.name.as_str())
-                .collect::<Vec<_>>()
-                .join(" × "),
+            spec: describe_axes(axes),
             reason: format!("the grid has more than {MAX_POINTS} points"),
         })?;
     (0..total)
@@ -322,10 +319,17 @@ pub fn grid(base: &TaskDefinition, axes: &[Axis]) -> Result<Vec<TaskDefinition>,
                 point,
                 values: describe(axes, &values),
                 source,
-            })?;
-            Ok(def)
+            })
         })
         .collect()
+}
+
+/// `name × name × …` of the axes.
+fn describe_axes(axes: &[Axis]) -> String {
+    axes.iter()
+        .map(|a| a.name.as_str())
+        .collect::<Vec<_>>()
+        .join(" × ")
 }
 
 /// `name=value, …` of a point.
@@ -366,20 +370,27 @@ pub fn neighbour(axes: &[Axis], point: usize) -> Option<usize> {
     Some(index_of(axes, &coords))
 }
 
-/// Solves every point of the grid (see the module documentation for the order) and calls
-/// `done` with each point's record and outcome as it finishes (from worker threads).
-/// Returns the records in point order.
+/// Solves every point of the grid `tasks` (from [`grid`] of `axes`; see the module
+/// documentation for the order) and calls `done` with each point's record and outcome as
+/// it finishes (from worker threads). Returns the records in point order.
 ///
 /// # Errors
-/// As [`grid`] before any solve; [`SweepError::Solve`] if a solve cannot be carried out.
+/// [`SweepError::Spec`] if `tasks` is not the grid of `axes`; [`SweepError::Solve`] if a
+/// solve cannot be carried out.
 pub fn run(
-    base: &TaskDefinition,
+    tasks: &[Task],
     axes: &[Axis],
     backend: &Backend,
     done: &(dyn Fn(&PointRecord, &SolveOutcome) + Sync),
 ) -> Result<Vec<PointRecord>, SweepError> {
-    let defs = grid(base, axes)?;
-    let total = defs.len();
+    let total = tasks.len();
+    let points_of_axes = axes.iter().map(|a| a.values.len()).product::<usize>();
+    if total != points_of_axes {
+        return Err(SweepError::Spec {
+            spec: describe_axes(axes),
+            reason: format!("{total} tasks for a grid of {points_of_axes} points"),
+        });
+    }
     let mut solved: Vec<Option<(PointRecord, SolutionFile)>> = vec![None; total];
     let sums: Vec<usize> = (0..total)
         .map(|p| coordinates(axes, p).iter().sum())
@@ -388,19 +399,14 @@ pub fn run(
     for wave in 0..waves {
         let points: Vec<usize> = (0..total).filter(|&p| sums[p] == wave).collect();
         let solve_point = |point: usize| -> Result<(PointRecord, SolutionFile), SweepError> {
-            let task = defs[point].task().map_err(|source| SweepError::Point {
-                point,
-                values: describe(axes, &point_values(axes, &coordinates(axes, point))),
-                source,
-            })?;
+            let task = &tasks[point];
             let from = neighbour(axes, point)
                 .filter(|&n| solved[n].as_ref().is_some_and(|(r, _)| r.solve.converged()));
             let guess = from
                 .and_then(|n| solved[n].as_ref())
-                .and_then(|(_, file)| InitialGuess::from_file(file, &task));
+                .and_then(|(_, file)| InitialGuess::from_file(file, task));
             let wrap = |source| SweepError::Solve { point, source };
-            let mut outcome =
-                solve_task_from(&task, backend, guess.as_ref(), None).map_err(wrap)?;
+            let mut outcome = solve_task_from(task, backend, guess.as_ref(), None).map_err(wrap)?;
             let mut seconds = outcome.solve_seconds;
             let mut start = if guess.is_some() {
                 StartKind::Neighbour
@@ -408,7 +414,7 @@ pub fn run(
                 StartKind::Reference
             };
             if guess.is_some() && outcome.result.status != SolveStatus::Converged {
-                let retry = solve_task_from(&task, backend, None, None).map_err(wrap)?;
+                let retry = solve_task_from(task, backend, None, None).map_err(wrap)?;
                 seconds += retry.solve_seconds;
                 if retry.result.status == SolveStatus::Converged
                     || retry.file.solver.cost < outcome.file.solver.cost

@@ -83,7 +83,8 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<ExitCode> {
     }
     let backend = backend(args)?;
     // Every point is checked before anything is solved.
-    let total = sweep::grid(&base, &axes)?.len();
+    let tasks = sweep::grid(&base, &axes)?;
+    let total = tasks.len();
     let dir = args.out.join(format!("{}-sweep", base.name));
     println!(
         "== sweep of {} over {} ({} points, {}, {} threads)",
@@ -108,7 +109,7 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<ExitCode> {
     });
     let write_errors = Mutex::new(Vec::new());
     let finished = std::sync::atomic::AtomicUsize::new(0);
-    let records = sweep::run(&base, &axes, &backend, &|record, outcome| {
+    let records = sweep::run(&tasks, &axes, &backend, &|record, outcome| {
         let point_dir = dir.join(&outcome.file.task);
         let written = outcome
             .file
