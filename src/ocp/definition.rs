@@ -122,19 +122,7 @@ impl TaskDefinition {
                 ),
             ));
         }
-        let w = &self.weights;
-        for (field, values) in [
-            ("weights.Q", &w.q[..]),
-            ("weights.R", &w.r[..]),
-            ("weights.QN", &w.qn[..]),
-        ] {
-            if let Some(v) = values.iter().find(|v| !v.is_finite() || **v < 0.0) {
-                return Err(bad(
-                    field,
-                    format!("weights must be finite and ≥ 0, got {v}"),
-                ));
-            }
-        }
+        self.weights.validate()?;
         let last = self.phases.last().map(|p| p.mode);
         if self.goal && last == Some(Mode::Flight) {
             return Err(bad(

@@ -37,6 +37,26 @@ pub struct Weights {
     pub qn: [f64; 8],
 }
 
+impl Weights {
+    /// Checks that every weight is finite and ≥ 0; the error names the diagonal
+    /// (`weights.Q`, `weights.R`, `weights.QN`).
+    pub fn validate(&self) -> Result<(), OcpError> {
+        for (field, values) in [
+            ("weights.Q", &self.q[..]),
+            ("weights.R", &self.r[..]),
+            ("weights.QN", &self.qn[..]),
+        ] {
+            if let Some(v) = values.iter().find(|v| !v.is_finite() || **v < 0.0) {
+                return Err(OcpError::InvalidTask {
+                    field: field.into(),
+                    reason: format!("weights must be finite and ≥ 0, got {v}"),
+                });
+            }
+        }
+        Ok(())
+    }
+}
+
 impl Default for Weights {
     /// The source code's weights: Q = Q_N = 4·I₈, R = I₂.
     fn default() -> Self {
@@ -242,12 +262,7 @@ impl Task {
         {
             return Err(bad("reference", format!("row {k} has a non-finite value")));
         }
-        let w = &self.weights;
-        for (field, values) in [("Q", &w.q[..]), ("R", &w.r[..]), ("QN", &w.qn[..])] {
-            if values.iter().any(|v| !v.is_finite() || *v < 0.0) {
-                return Err(bad(field, "weights must be finite and non-negative".into()));
-            }
-        }
+        self.weights.validate()?;
         if let Some(goal) = &self.goal {
             if goal.state.iter().any(|v| !v.is_finite()) {
                 return Err(bad("goal", "has a non-finite value".into()));
