@@ -144,6 +144,16 @@ fn parse_positive(text: &str) -> Result<f64, String> {
     }
 }
 
+/// A finite number ≥ 0.
+pub(super) fn parse_non_negative(text: &str) -> Result<f64, String> {
+    let v = number(text)?;
+    if v >= 0.0 {
+        Ok(v)
+    } else {
+        Err(format!("must be ≥ 0, got {v}"))
+    }
+}
+
 /// `T` or `T1,T2`, each finite and > 0.
 fn parse_torque_limit(text: &str) -> Result<[f64; 2], String> {
     let limit = match text.split_once(',') {

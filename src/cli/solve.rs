@@ -63,7 +63,7 @@ pub struct SolveArgs {
     pub seed: u64,
     /// Relative size of the multi-start perturbations: states by σ·(1 + |r|), controls by
     /// σ times the torque limit (50 N·m without one), Gaussian.
-    #[arg(long, value_name = "F", default_value_t = 0.05, value_parser = parse_sigma)]
+    #[arg(long, value_name = "F", default_value_t = 0.05, value_parser = super::physics::parse_non_negative)]
     pub sigma: f64,
     /// Scaled overall optimality tolerance (IPOPT's `tol`).
     #[arg(long, default_value_t = 1e-8)]
@@ -134,19 +134,6 @@ impl SolveArgs {
             }
             SolverChoice::Ipopt => ipopt_backend(self),
         }
-    }
-}
-
-/// A finite σ ≥ 0.
-fn parse_sigma(text: &str) -> Result<f64, String> {
-    let v: f64 = text
-        .trim()
-        .parse()
-        .map_err(|_| format!("`{text}` is not a number"))?;
-    if v.is_finite() && v >= 0.0 {
-        Ok(v)
-    } else {
-        Err(format!("must be finite and ≥ 0, got {v}"))
     }
 }
 
