@@ -60,12 +60,13 @@ fn bench_kkt(c: &mut Criterion) {
         let mut block = BlockLdl::new(&kkt.pattern).expect("stage structure");
         block.factor(&kkt.values).expect("length");
         eprintln!(
-            "{name} ({}): dim {}, nnz {}, nnz(L) SparseLdl {}; BlockLdl {} stages of ≤ {} \
+            "{name} ({}): dim {}, nnz {}, nnz(L) SparseLdl {} ({} multiply-adds); BlockLdl {} stages of ≤ {} \
              unknowns, border ≤ {}, {} multiply-adds, {} 2×2 pivots",
             scheme.name(),
             kkt.pattern.dim(),
             kkt.pattern.nnz(),
             sparse.factor_len(),
+            sparse.update_count(),
             block.num_stages(),
             block.max_stage_dim(),
             block.max_border_dim(),

@@ -703,42 +703,13 @@ impl KktSolver for BlockLdl {
         // entry of every scaled row (for the zero-pivot test) and the stage blocks.
         self.eq
             .start_factor(&self.pattern, values, &mut self.row_max)?;
-        let scale = &self.eq.scale;
         self.f.clear();
-        self.row_max.fill(0.0);
-        let (ptr, rows) = (self.pattern.col_ptr(), self.pattern.row_idx());
-        let f = &mut self.f;
-        let mut all = 0.0f64;
-        for j in 0..self.pattern.dim() {
-            let sj = scale[j];
-            let mut col = 0.0f64;
-            let range = ptr[j]..ptr[j + 1];
-            for (((&i, &v), out), &dst) in rows[range.clone()]
-                .iter()
-                .zip(&values[range.clone()])
-                .zip(&mut self.values[range.clone()])
-                .zip(&f.slot_dst[range])
-            {
-                let x = v * scale[i] * sj;
-                *out = x;
-                f.buf[dst] = x;
-                // Plain comparisons (not f64::max): NaN entries are caught by the pivots.
-                let a = x.abs();
-                if a > self.row_max[i] {
-                    self.row_max[i] = a;
-                }
-                if a > col {
-                    col = a;
-                }
-            }
-            if col > self.row_max[j] {
-                self.row_max[j] = col;
-            }
-            if col > all {
-                all = col;
-            }
+        self.max_abs =
+            self.eq
+                .scale_matrix(&self.pattern, values, &mut self.values, &mut self.row_max);
+        for (&x, &dst) in self.values.iter().zip(&self.f.slot_dst) {
+            self.f.buf[dst] = x;
         }
-        self.max_abs = all;
         let (inertia, ok) = self.f.factor(self.pattern.dual_rows(), &self.row_max);
         self.factored = ok && inertia.zero == 0;
         Ok(inertia)

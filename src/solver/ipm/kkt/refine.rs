@@ -224,6 +224,51 @@ impl Equilibrated {
         Ok(())
     }
 
+    /// Writes `S K S` (the matrix `values` scaled by the S of the last
+    /// [`start_factor`](Self::start_factor)) into `scaled` and the largest entry of every
+    /// scaled row into `row_max` (for the zero-pivot test) in one pass; returns the largest
+    /// scaled entry.
+    pub fn scale_matrix(
+        &self,
+        pattern: &KktPattern,
+        values: &[f64],
+        scaled: &mut [f64],
+        row_max: &mut [f64],
+    ) -> f64 {
+        let scale = &self.scale;
+        let (ptr, rows) = (pattern.col_ptr(), pattern.row_idx());
+        row_max.fill(0.0);
+        let mut all = 0.0f64;
+        for j in 0..pattern.dim() {
+            let sj = scale[j];
+            let mut col = 0.0f64;
+            let range = ptr[j]..ptr[j + 1];
+            for ((&i, &v), out) in rows[range.clone()]
+                .iter()
+                .zip(&values[range.clone()])
+                .zip(&mut scaled[range])
+            {
+                let x = v * scale[i] * sj;
+                *out = x;
+                // Plain comparisons (not f64::max): NaN entries are caught by the pivots.
+                let a = x.abs();
+                if a > row_max[i] {
+                    row_max[i] = a;
+                }
+                if a > col {
+                    col = a;
+                }
+            }
+            if col > row_max[j] {
+                row_max[j] = col;
+            }
+            if col > all {
+                all = col;
+            }
+        }
+        all
+    }
+
     /// [`KktSolver::set_refinement_shift`](super::KktSolver::set_refinement_shift) for a
     /// solver that refines on `S K S`: the shift becomes `S shift S`.
     pub fn set_shift(&mut self, shift: &[f64]) -> Result<(), KktError> {

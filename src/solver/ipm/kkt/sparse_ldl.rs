@@ -16,7 +16,7 @@ use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::sparse::SymbolicSparseColMatRef;
 use faer::sparse::linalg::amd;
 
-use super::refine::{Equilibrated, count_pivot, row_max, static_regularization};
+use super::refine::{Equilibrated, count_pivot, static_regularization};
 use super::{Inertia, KktError, KktPattern, KktSolver};
 
 /// The numeric factor and what its substitutions need.
@@ -65,6 +65,15 @@ impl SparseLdl {
     /// Number of strictly-lower entries of L (a measure of fill-in).
     pub fn factor_len(&self) -> usize {
         self.f.l_val.len()
+    }
+
+    /// Multiply-adds of one numeric factorization (the updates of every row by the
+    /// columns of its pattern, each as long as that column is above the row).
+    pub fn update_count(&self) -> usize {
+        (0..self.f.d.len())
+            .flat_map(|k| self.r_ptr[k]..self.r_ptr[k + 1])
+            .map(|q| self.r_pos[q] - self.f.l_ptr[self.r_col[q]] + 1)
+            .sum()
     }
 
     /// The pivots `D` of the last factorization in factor order.
@@ -256,46 +265,65 @@ impl KktSolver for SparseLdl {
         // inertia of S K S is that of K (Sylvester).
         self.eq
             .start_factor(&self.pattern, values, &mut self.row_max)?;
-        let scale = &self.eq.scale;
-        let (ptr, rows) = (self.pattern.col_ptr(), self.pattern.row_idx());
-        for j in 0..self.pattern.dim() {
-            for p in ptr[j]..ptr[j + 1] {
-                self.values[p] = values[p] * scale[rows[p]] * scale[j];
-            }
-        }
-        self.max_abs = row_max(&self.pattern, &self.values, &mut self.row_max);
-        let values = &self.values;
-        let n = self.f.d.len();
+        self.max_abs =
+            self.eq
+                .scale_matrix(&self.pattern, values, &mut self.values, &mut self.row_max);
+        // Local slices: the borrow checker then knows that the stores into L, D and the
+        // work vector alias none of the index arrays (no reloads in the inner loop).
+        let values = &self.values[..];
+        let (a_ptr, a_row, a_src, a_diag) = (
+            &self.a_ptr[..],
+            &self.a_row[..],
+            &self.a_src[..],
+            &self.a_diag[..],
+        );
+        let (r_ptr, r_col, r_pos, reg) = (
+            &self.r_ptr[..],
+            &self.r_col[..],
+            &self.r_pos[..],
+            &self.reg[..],
+        );
+        let row_max = &self.row_max[..];
+        let x = &mut self.x[..];
         let f = &mut self.f;
+        let n = f.d.len();
+        let (l_ptr, l_row, l_val, d, fwd) = (
+            &f.l_ptr[..],
+            &f.l_row[..],
+            &mut f.l_val[..],
+            &mut f.d[..],
+            &f.fwd[..],
+        );
         let mut inertia = Inertia::default();
         let dual = self.pattern.dual_rows();
         let mut ok = true;
         for k in 0..n {
             // Scatter column k of the permuted upper triangle.
-            for p in self.a_ptr[k]..self.a_ptr[k + 1] {
-                self.x[self.a_row[p]] = values[self.a_src[p]];
+            for p in a_ptr[k]..a_ptr[k + 1] {
+                x[a_row[p]] = values[a_src[p]];
             }
-            let mut dk = values[self.a_diag[k]] + self.reg[k];
-            for q in self.r_ptr[k]..self.r_ptr[k + 1] {
-                let j = self.r_col[q];
-                let pos = self.r_pos[q];
-                let yj = self.x[j];
-                self.x[j] = 0.0;
-                let start = f.l_ptr[j];
-                for (&i, &l) in f.l_row[start..pos].iter().zip(&f.l_val[start..pos]) {
-                    self.x[i] -= l * yj;
+            let mut dk = values[a_diag[k]] + reg[k];
+            for q in r_ptr[k]..r_ptr[k + 1] {
+                let j = r_col[q];
+                let pos = r_pos[q];
+                let yj = x[j];
+                x[j] = 0.0;
+                let start = l_ptr[j];
+                let (rows, vals) = (&l_row[start..pos], &l_val[start..pos]);
+                for (&i, &l) in rows.iter().zip(vals) {
+                    x[i] -= l * yj;
                 }
-                let lkj = yj / f.d[j];
-                f.l_val[pos] = lkj;
+                let lkj = yj / d[j];
+                l_val[pos] = lkj;
                 dk -= lkj * yj;
             }
-            f.d[k] = dk;
-            let original = f.fwd[k];
-            count_pivot(&mut inertia, dk, dual[original], self.row_max[original]);
+            d[k] = dk;
+            let original = fwd[k];
+            count_pivot(&mut inertia, dk, dual[original], row_max[original]);
             if dk == 0.0 || !dk.is_finite() {
                 // Cannot continue; report what is left as zero.
                 inertia.zero += n - k - 1;
-                self.x.fill(0.0);
+                x.fill(0.0);
                 ok = false;
                 break;
             }
