@@ -8,6 +8,7 @@ use hopper::solver::ipopt::{
     ApplicationReturnStatus, IpoptError, IpoptOptions, IpoptSolver, OptionValue, solve_ipopt,
 };
 use hopper::solver::{EvalError, Nlp, SolveStatus, SparsityPattern};
+use std::borrow::Cow;
 
 #[test]
 fn infeasible_problem_is_reported_infeasible() {
@@ -194,22 +195,26 @@ impl Nlp for Broken {
     fn constraints(&self, x: &[f64], g: &mut [f64]) -> Result<(), EvalError> {
         Hs071::default().constraints(x, g)
     }
-    fn jacobian_structure(&self) -> SparsityPattern {
-        let mut pattern = Hs071::default().jacobian_structure();
-        if let Defect::JacobianColumnOutOfRange = self.defect {
-            pattern.cols[5] = 4;
-        }
-        pattern
+    fn jacobian_structure(&self) -> Cow<'_, SparsityPattern> {
+        Cow::Owned({
+            let mut pattern = Hs071::default().jacobian_structure().into_owned();
+            if let Defect::JacobianColumnOutOfRange = self.defect {
+                pattern.cols[5] = 4;
+            }
+            pattern
+        })
     }
     fn jacobian_values(&self, x: &[f64], values: &mut [f64]) -> Result<(), EvalError> {
         Hs071::default().jacobian_values(x, values)
     }
-    fn hessian_structure(&self) -> SparsityPattern {
-        let mut pattern = Hs071::default().hessian_structure();
-        if let Defect::UpperTriangleHessian = self.defect {
-            std::mem::swap(&mut pattern.rows, &mut pattern.cols);
-        }
-        pattern
+    fn hessian_structure(&self) -> Cow<'_, SparsityPattern> {
+        Cow::Owned({
+            let mut pattern = Hs071::default().hessian_structure().into_owned();
+            if let Defect::UpperTriangleHessian = self.defect {
+                std::mem::swap(&mut pattern.rows, &mut pattern.cols);
+            }
+            pattern
+        })
     }
     fn hessian_values(
         &self,

@@ -11,6 +11,7 @@ use hopper::solver::ipopt::{
 };
 use hopper::solver::{EvalError, Nlp, SolveResult, SolveStatus, SparsityPattern};
 use nalgebra::{DMatrix, DVector};
+use std::borrow::Cow;
 
 /// ‖∇f + Jᵀy − z_L + z_U‖∞ computed here, independently of the backend.
 fn dual_residual(nlp: &dyn Nlp, result: &SolveResult) -> f64 {
@@ -280,20 +281,24 @@ impl Nlp for StiffInequality {
         g[0] = x[0];
         Ok(())
     }
-    fn jacobian_structure(&self) -> SparsityPattern {
-        let mut pattern = SparsityPattern::default();
-        pattern.push(0, 0);
-        pattern
+    fn jacobian_structure(&self) -> Cow<'_, SparsityPattern> {
+        Cow::Owned({
+            let mut pattern = SparsityPattern::default();
+            pattern.push(0, 0);
+            pattern
+        })
     }
     fn jacobian_values(&self, _x: &[f64], values: &mut [f64]) -> Result<(), EvalError> {
         values[0] = 1.0;
         Ok(())
     }
-    fn hessian_structure(&self) -> SparsityPattern {
-        let mut pattern = SparsityPattern::default();
-        pattern.push(0, 0);
-        pattern.push(1, 1);
-        pattern
+    fn hessian_structure(&self) -> Cow<'_, SparsityPattern> {
+        Cow::Owned({
+            let mut pattern = SparsityPattern::default();
+            pattern.push(0, 0);
+            pattern.push(1, 1);
+            pattern
+        })
     }
     fn hessian_values(
         &self,

@@ -5,6 +5,7 @@
 use hopper::solver::ipm::{IpmError, IpmOptions, IpmSolver, IterationRecord, WarmStart};
 use hopper::solver::{EvalError, Nlp, SolveResult, SolveStatus, SparsityPattern};
 use nalgebra::{DMatrix, DVector};
+use std::borrow::Cow;
 
 #[path = "rng_support/lcg.rs"]
 mod lcg;
@@ -61,15 +62,15 @@ impl Nlp for Problem {
         (self.g)(x, g);
         Ok(())
     }
-    fn jacobian_structure(&self) -> SparsityPattern {
-        self.jac.clone()
+    fn jacobian_structure(&self) -> Cow<'_, SparsityPattern> {
+        Cow::Borrowed(&self.jac)
     }
     fn jacobian_values(&self, x: &[f64], v: &mut [f64]) -> Result<(), EvalError> {
         (self.jac_v)(x, v);
         Ok(())
     }
-    fn hessian_structure(&self) -> SparsityPattern {
-        self.hess.clone()
+    fn hessian_structure(&self) -> Cow<'_, SparsityPattern> {
+        Cow::Borrowed(&self.hess)
     }
     fn hessian_values(&self, x: &[f64], s: f64, y: &[f64], v: &mut [f64]) -> Result<(), EvalError> {
         (self.hess_v)(x, s, y, v);
@@ -648,14 +649,14 @@ impl Nlp for PseudoHuber {
     fn constraints(&self, _: &[f64], _: &mut [f64]) -> Result<(), EvalError> {
         Ok(())
     }
-    fn jacobian_structure(&self) -> SparsityPattern {
-        SparsityPattern::default()
+    fn jacobian_structure(&self) -> Cow<'_, SparsityPattern> {
+        Cow::Owned(SparsityPattern::default())
     }
     fn jacobian_values(&self, _: &[f64], _: &mut [f64]) -> Result<(), EvalError> {
         Ok(())
     }
-    fn hessian_structure(&self) -> SparsityPattern {
-        pattern(&[(0, 0)])
+    fn hessian_structure(&self) -> Cow<'_, SparsityPattern> {
+        Cow::Owned(pattern(&[(0, 0)]))
     }
     fn hessian_values(&self, x: &[f64], s: f64, _: &[f64], v: &mut [f64]) -> Result<(), EvalError> {
         let d = x[0] - 2.0;

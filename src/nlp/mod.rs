@@ -26,6 +26,7 @@ pub mod result;
 
 pub use result::{SolveResult, SolveStatus};
 
+use std::borrow::Cow;
 use thiserror::Error;
 
 /// A failure to evaluate the problem at a point (for instance a non-finite value).
@@ -148,16 +149,18 @@ pub trait Nlp {
     /// The constraint values g(x) into `g`.
     fn constraints(&self, x: &[f64], g: &mut [f64]) -> Result<(), EvalError>;
 
-    /// The structure of the constraint Jacobian ∂g/∂x (m × n), fixed for the problem's life.
-    fn jacobian_structure(&self) -> SparsityPattern;
+    /// The structure of the constraint Jacobian ∂g/∂x (m × n), fixed for the problem's life:
+    /// borrowed where the problem keeps it (the solvers ask for it on every solve), owned
+    /// where it is built on demand.
+    fn jacobian_structure(&self) -> Cow<'_, SparsityPattern>;
 
     /// The values of the constraint Jacobian at `x`, in the order of
     /// [`jacobian_structure`](Nlp::jacobian_structure).
     fn jacobian_values(&self, x: &[f64], values: &mut [f64]) -> Result<(), EvalError>;
 
     /// The structure of the lower triangle (`row ≥ col`) of the Hessian of the Lagrangian
-    /// (n × n), fixed for the problem's life.
-    fn hessian_structure(&self) -> SparsityPattern;
+    /// (n × n), fixed for the problem's life; borrowed or owned as the Jacobian's.
+    fn hessian_structure(&self) -> Cow<'_, SparsityPattern>;
 
     /// The values of `σ ∇²f(x) + Σᵢ yᵢ ∇²gᵢ(x)` (lower triangle), in the order of
     /// [`hessian_structure`](Nlp::hessian_structure). `objective_factor` is σ.

@@ -19,6 +19,7 @@ use crate::ocp::constraints::{
 use crate::ocp::cost::TrackingCost;
 use crate::ocp::layout::Layout;
 use crate::ocp::{OcpError, Scheme, StepKind, Task, Trajectory};
+use std::borrow::Cow;
 
 /// A family with its place in the constraint vector and in the value arrays.
 struct Placed {
@@ -342,8 +343,8 @@ impl Nlp for HopperNlp {
         Self::check_finite(g, "constraint value")
     }
 
-    fn jacobian_structure(&self) -> SparsityPattern {
-        self.jacobian.clone()
+    fn jacobian_structure(&self) -> Cow<'_, SparsityPattern> {
+        Cow::Borrowed(&self.jacobian)
     }
 
     fn jacobian_values(&self, x: &[f64], values: &mut [f64]) -> Result<(), EvalError> {
@@ -354,8 +355,8 @@ impl Nlp for HopperNlp {
         Self::check_finite(values, "constraint Jacobian entry")
     }
 
-    fn hessian_structure(&self) -> SparsityPattern {
-        self.hessian.clone()
+    fn hessian_structure(&self) -> Cow<'_, SparsityPattern> {
+        Cow::Borrowed(&self.hessian)
     }
 
     fn hessian_values(

@@ -9,6 +9,7 @@
 //!   [`Failing`] (evaluations that fail or panic).
 
 use hopper::solver::{EvalError, Nlp, SparsityPattern};
+use std::borrow::Cow;
 
 /// Every lower-triangle position (row ≥ col) of an n × n matrix, row by row.
 fn dense_lower_triangle(n: usize) -> SparsityPattern {
@@ -95,14 +96,16 @@ impl Nlp for Hs071 {
         Ok(())
     }
 
-    fn jacobian_structure(&self) -> SparsityPattern {
-        let mut pattern = SparsityPattern::with_capacity(8);
-        for row in 0..2 {
-            for col in 0..4 {
-                pattern.push(row, col);
+    fn jacobian_structure(&self) -> Cow<'_, SparsityPattern> {
+        Cow::Owned({
+            let mut pattern = SparsityPattern::with_capacity(8);
+            for row in 0..2 {
+                for col in 0..4 {
+                    pattern.push(row, col);
+                }
             }
-        }
-        pattern
+            pattern
+        })
     }
 
     fn jacobian_values(&self, x: &[f64], values: &mut [f64]) -> Result<(), EvalError> {
@@ -116,8 +119,8 @@ impl Nlp for Hs071 {
         Ok(())
     }
 
-    fn hessian_structure(&self) -> SparsityPattern {
-        dense_lower_triangle(4)
+    fn hessian_structure(&self) -> Cow<'_, SparsityPattern> {
+        Cow::Owned(dense_lower_triangle(4))
     }
 
     fn hessian_values(
@@ -192,16 +195,16 @@ impl Nlp for Rosenbrock {
         Ok(())
     }
 
-    fn jacobian_structure(&self) -> SparsityPattern {
-        SparsityPattern::default()
+    fn jacobian_structure(&self) -> Cow<'_, SparsityPattern> {
+        Cow::Owned(SparsityPattern::default())
     }
 
     fn jacobian_values(&self, _x: &[f64], _values: &mut [f64]) -> Result<(), EvalError> {
         Ok(())
     }
 
-    fn hessian_structure(&self) -> SparsityPattern {
-        dense_lower_triangle(2)
+    fn hessian_structure(&self) -> Cow<'_, SparsityPattern> {
+        Cow::Owned(dense_lower_triangle(2))
     }
 
     fn hessian_values(
@@ -309,16 +312,18 @@ impl Nlp for EqualityQp {
         Ok(())
     }
 
-    fn jacobian_structure(&self) -> SparsityPattern {
-        let mut pattern = SparsityPattern::default();
-        for (i, row) in self.a.iter().enumerate() {
-            for (j, &aij) in row.iter().enumerate() {
-                if aij != 0.0 {
-                    pattern.push(i, j);
+    fn jacobian_structure(&self) -> Cow<'_, SparsityPattern> {
+        Cow::Owned({
+            let mut pattern = SparsityPattern::default();
+            for (i, row) in self.a.iter().enumerate() {
+                for (j, &aij) in row.iter().enumerate() {
+                    if aij != 0.0 {
+                        pattern.push(i, j);
+                    }
                 }
             }
-        }
-        pattern
+            pattern
+        })
     }
 
     fn jacobian_values(&self, _x: &[f64], values: &mut [f64]) -> Result<(), EvalError> {
@@ -329,16 +334,18 @@ impl Nlp for EqualityQp {
         Ok(())
     }
 
-    fn hessian_structure(&self) -> SparsityPattern {
-        let mut pattern = SparsityPattern::default();
-        for (i, row) in self.p.iter().enumerate() {
-            for (j, &pij) in row.iter().enumerate().take(i + 1) {
-                if pij != 0.0 {
-                    pattern.push(i, j);
+    fn hessian_structure(&self) -> Cow<'_, SparsityPattern> {
+        Cow::Owned({
+            let mut pattern = SparsityPattern::default();
+            for (i, row) in self.p.iter().enumerate() {
+                for (j, &pij) in row.iter().enumerate().take(i + 1) {
+                    if pij != 0.0 {
+                        pattern.push(i, j);
+                    }
                 }
             }
-        }
-        pattern
+            pattern
+        })
     }
 
     fn hessian_values(
@@ -406,12 +413,14 @@ impl Nlp for Infeasible {
         Ok(())
     }
 
-    fn jacobian_structure(&self) -> SparsityPattern {
-        let mut pattern = SparsityPattern::with_capacity(4);
-        for (row, col) in [(0, 0), (0, 1), (1, 0), (1, 1)] {
-            pattern.push(row, col);
-        }
-        pattern
+    fn jacobian_structure(&self) -> Cow<'_, SparsityPattern> {
+        Cow::Owned({
+            let mut pattern = SparsityPattern::with_capacity(4);
+            for (row, col) in [(0, 0), (0, 1), (1, 0), (1, 1)] {
+                pattern.push(row, col);
+            }
+            pattern
+        })
     }
 
     fn jacobian_values(&self, x: &[f64], values: &mut [f64]) -> Result<(), EvalError> {
@@ -419,11 +428,13 @@ impl Nlp for Infeasible {
         Ok(())
     }
 
-    fn hessian_structure(&self) -> SparsityPattern {
-        let mut pattern = SparsityPattern::with_capacity(2);
-        pattern.push(0, 0);
-        pattern.push(1, 1);
-        pattern
+    fn hessian_structure(&self) -> Cow<'_, SparsityPattern> {
+        Cow::Owned({
+            let mut pattern = SparsityPattern::with_capacity(2);
+            pattern.push(0, 0);
+            pattern.push(1, 1);
+            pattern
+        })
     }
 
     fn hessian_values(
@@ -490,8 +501,8 @@ impl<P: Nlp> Nlp for Duplicated<P> {
     fn constraints(&self, x: &[f64], g: &mut [f64]) -> Result<(), EvalError> {
         self.inner.constraints(x, g)
     }
-    fn jacobian_structure(&self) -> SparsityPattern {
-        doubled(self.inner.jacobian_structure())
+    fn jacobian_structure(&self) -> Cow<'_, SparsityPattern> {
+        Cow::Owned(doubled(self.inner.jacobian_structure().into_owned()))
     }
     fn jacobian_values(&self, x: &[f64], values: &mut [f64]) -> Result<(), EvalError> {
         let half = values.len() / 2;
@@ -499,8 +510,8 @@ impl<P: Nlp> Nlp for Duplicated<P> {
         halve_into_both(values);
         Ok(())
     }
-    fn hessian_structure(&self) -> SparsityPattern {
-        doubled(self.inner.hessian_structure())
+    fn hessian_structure(&self) -> Cow<'_, SparsityPattern> {
+        Cow::Owned(doubled(self.inner.hessian_structure().into_owned()))
     }
     fn hessian_values(
         &self,
@@ -587,14 +598,14 @@ impl<P: Nlp> Nlp for Failing<P> {
         self.check(x)?;
         self.inner.constraints(x, g)
     }
-    fn jacobian_structure(&self) -> SparsityPattern {
+    fn jacobian_structure(&self) -> Cow<'_, SparsityPattern> {
         self.inner.jacobian_structure()
     }
     fn jacobian_values(&self, x: &[f64], values: &mut [f64]) -> Result<(), EvalError> {
         self.check(x)?;
         self.inner.jacobian_values(x, values)
     }
-    fn hessian_structure(&self) -> SparsityPattern {
+    fn hessian_structure(&self) -> Cow<'_, SparsityPattern> {
         self.inner.hessian_structure()
     }
     fn hessian_values(

@@ -13,6 +13,7 @@
 #![allow(dead_code)]
 
 use hopper::solver::{EvalError, Nlp, SparsityPattern};
+use std::borrow::Cow;
 
 /// The pendulum swing-up problem.
 #[derive(Debug, Clone)]
@@ -128,24 +129,26 @@ impl Nlp for Pendulum {
         g[m - 1] = x[self.om(self.knots - 1)];
         Ok(())
     }
-    fn jacobian_structure(&self) -> SparsityPattern {
-        let mut p = SparsityPattern::with_capacity(7 * self.steps() + 4);
-        for k in 0..self.steps() {
-            let r = 2 * k;
-            p.push(r, self.th(k + 1));
-            p.push(r, self.th(k));
-            p.push(r, self.om(k + 1));
-            p.push(r + 1, self.om(k + 1));
-            p.push(r + 1, self.om(k));
-            p.push(r + 1, self.u(k));
-            p.push(r + 1, self.th(k + 1));
-        }
-        let m = self.num_constraints();
-        p.push(m - 4, self.th(0));
-        p.push(m - 3, self.om(0));
-        p.push(m - 2, self.th(self.knots - 1));
-        p.push(m - 1, self.om(self.knots - 1));
-        p
+    fn jacobian_structure(&self) -> Cow<'_, SparsityPattern> {
+        Cow::Owned({
+            let mut p = SparsityPattern::with_capacity(7 * self.steps() + 4);
+            for k in 0..self.steps() {
+                let r = 2 * k;
+                p.push(r, self.th(k + 1));
+                p.push(r, self.th(k));
+                p.push(r, self.om(k + 1));
+                p.push(r + 1, self.om(k + 1));
+                p.push(r + 1, self.om(k));
+                p.push(r + 1, self.u(k));
+                p.push(r + 1, self.th(k + 1));
+            }
+            let m = self.num_constraints();
+            p.push(m - 4, self.th(0));
+            p.push(m - 3, self.om(0));
+            p.push(m - 2, self.th(self.knots - 1));
+            p.push(m - 1, self.om(self.knots - 1));
+            p
+        })
     }
     fn jacobian_values(&self, x: &[f64], v: &mut [f64]) -> Result<(), EvalError> {
         let h = self.h;
@@ -164,18 +167,20 @@ impl Nlp for Pendulum {
         v[i..i + 4].fill(1.0);
         Ok(())
     }
-    fn hessian_structure(&self) -> SparsityPattern {
-        let mut p = SparsityPattern::with_capacity(2 * self.knots + self.steps());
-        for k in 0..self.steps() {
-            p.push(self.u(k), self.u(k));
-        }
-        for k in 0..self.knots {
-            p.push(self.om(k), self.om(k));
-        }
-        for k in 0..self.steps() {
-            p.push(self.th(k + 1), self.th(k + 1));
-        }
-        p
+    fn hessian_structure(&self) -> Cow<'_, SparsityPattern> {
+        Cow::Owned({
+            let mut p = SparsityPattern::with_capacity(2 * self.knots + self.steps());
+            for k in 0..self.steps() {
+                p.push(self.u(k), self.u(k));
+            }
+            for k in 0..self.knots {
+                p.push(self.om(k), self.om(k));
+            }
+            for k in 0..self.steps() {
+                p.push(self.th(k + 1), self.th(k + 1));
+            }
+            p
+        })
     }
     fn hessian_values(
         &self,

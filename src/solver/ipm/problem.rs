@@ -65,8 +65,8 @@ impl Layout {
             slack_row: Vec::with_capacity(m),
             s_lower: Vec::with_capacity(m),
             s_upper: Vec::with_capacity(m),
-            jac,
-            hess,
+            jac: jac.into_owned(),
+            hess: hess.into_owned(),
         };
         layout.read_bounds(nlp)?;
         Ok(layout)
@@ -77,18 +77,19 @@ impl Layout {
     /// shape the KKT matrix).
     pub fn refresh(&mut self, nlp: &dyn Nlp) -> Result<(), IpmError> {
         self.check_dims(nlp)?;
-        if nlp.jacobian_structure() != self.jac {
+        if *nlp.jacobian_structure() != self.jac {
             return Err(IpmError::StructureChanged { what: "Jacobian" });
         }
-        if nlp.hessian_structure() != self.hess {
+        if *nlp.hessian_structure() != self.hess {
             return Err(IpmError::StructureChanged { what: "Hessian" });
         }
         self.refresh_bounds(nlp)
     }
 
     /// [`refresh`](Self::refresh) without comparing the derivative structures (which
-    /// allocates): for a problem whose structure is known to be this layout's, such as the
-    /// restoration problem the solver builds itself. Allocates nothing.
+    /// allocates for a problem that builds them on demand): for a problem whose structure
+    /// is known to be this layout's, such as the restoration problem the solver builds
+    /// itself. Allocates nothing.
     pub fn refresh_bounds(&mut self, nlp: &dyn Nlp) -> Result<(), IpmError> {
         self.check_dims(nlp)?;
         let (fixed_changed, rows_changed) = self.read_bounds(nlp)?;

@@ -25,6 +25,7 @@ use super::residuals::barrier_objective;
 use super::solver::{IpmSolver, Outcome, WarmStart};
 use super::workspace::State;
 use crate::solver::{EvalError, Nlp, SparsityPattern};
+use std::borrow::Cow;
 
 /// ρ: weight of the ℓ1 infeasibility.
 const RHO: f64 = 1000.0;
@@ -117,16 +118,18 @@ impl Nlp for RestorationNlp<'_> {
         }
         Ok(())
     }
-    fn jacobian_structure(&self) -> SparsityPattern {
-        let (n, m) = (self.layout.n, self.layout.m);
-        let mut p = SparsityPattern::with_capacity(self.layout.jac.len() + 2 * m);
-        p.rows.extend_from_slice(&self.layout.jac.rows);
-        p.cols.extend_from_slice(&self.layout.jac.cols);
-        for i in 0..m {
-            p.push(i, n + i);
-            p.push(i, n + m + i);
-        }
-        p
+    fn jacobian_structure(&self) -> Cow<'_, SparsityPattern> {
+        Cow::Owned({
+            let (n, m) = (self.layout.n, self.layout.m);
+            let mut p = SparsityPattern::with_capacity(self.layout.jac.len() + 2 * m);
+            p.rows.extend_from_slice(&self.layout.jac.rows);
+            p.cols.extend_from_slice(&self.layout.jac.cols);
+            for i in 0..m {
+                p.push(i, n + i);
+                p.push(i, n + m + i);
+            }
+            p
+        })
     }
     fn jacobian_values(&self, x: &[f64], values: &mut [f64]) -> Result<(), EvalError> {
         let (n, nj) = (self.layout.n, self.layout.jac.len());
@@ -137,15 +140,17 @@ impl Nlp for RestorationNlp<'_> {
         }
         Ok(())
     }
-    fn hessian_structure(&self) -> SparsityPattern {
-        let n = self.layout.n;
-        let mut p = SparsityPattern::with_capacity(self.layout.hess.len() + n);
-        p.rows.extend_from_slice(&self.layout.hess.rows);
-        p.cols.extend_from_slice(&self.layout.hess.cols);
-        for j in 0..n {
-            p.push(j, j);
-        }
-        p
+    fn hessian_structure(&self) -> Cow<'_, SparsityPattern> {
+        Cow::Owned({
+            let n = self.layout.n;
+            let mut p = SparsityPattern::with_capacity(self.layout.hess.len() + n);
+            p.rows.extend_from_slice(&self.layout.hess.rows);
+            p.cols.extend_from_slice(&self.layout.hess.cols);
+            for j in 0..n {
+                p.push(j, j);
+            }
+            p
+        })
     }
     fn hessian_values(
         &self,
