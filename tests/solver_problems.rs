@@ -585,15 +585,17 @@ fn log_rows_are_formatted_as_ipopt_prints_them() {
         regularization: None,
         constraint_regularization: None,
         factorizations: 1,
+        refinements: 2,
         alpha_du: 3.19e-01,
         alpha_pr: 1.0,
         step_kind: hopper::solver::ipm::StepKind::FType,
         ls: 1,
     };
-    // IPOPT's columns, then lg(δ_c) and the factorizations of the step.
+    // IPOPT's columns, then lg(δ_c), the factorizations and the refinement steps of the
+    // step.
     assert_eq!(
         rec.to_string(),
-        "   1  1.7410406e+01 8.38e-01 2.05e+01  -0.3 7.97e-01    -  3.19e-01 1.00e+00f  1     -    1"
+        "   1  1.7410406e+01 8.38e-01 2.05e+01  -0.3 7.97e-01    -  3.19e-01 1.00e+00f  1     -    1   2"
     );
     let rec = IterationRecord {
         iter: 12,
@@ -601,11 +603,12 @@ fn log_rows_are_formatted_as_ipopt_prints_them() {
         regularization: Some(1e-4),
         constraint_regularization: Some(5.6e-11),
         factorizations: 3,
+        refinements: 11,
         ..rec
     };
     assert_eq!(
         rec.to_string(),
-        "  12r 1.7410406e+01 8.38e-01 2.05e+01  -0.3 7.97e-01  -4.0 3.19e-01 1.00e+00f  1  -10.3   3"
+        "  12r 1.7410406e+01 8.38e-01 2.05e+01  -0.3 7.97e-01  -4.0 3.19e-01 1.00e+00f  1  -10.3   3  11"
     );
     assert_eq!(
         IterationRecord::HEADER.len(),

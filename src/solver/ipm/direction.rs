@@ -51,6 +51,7 @@ impl<K: KktSolver> IpmSolver<K> {
         let mut delta_c = 0.0;
         let mut attempt = 0usize;
         st.factorizations_step = 0;
+        self.ws.refinements = 0;
         loop {
             let inertia = self.factor_with(delta_w, delta_c);
             st.factorizations_step += 1;
@@ -186,6 +187,7 @@ impl<K: KktSolver> IpmSolver<K> {
             };
         }
         let ratio = self.linear.solve(&mut ws.rhs).ok()?;
+        ws.refinements += self.linear.refinement_steps();
         if !all_finite(&ws.rhs) {
             return None;
         }

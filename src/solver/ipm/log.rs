@@ -63,6 +63,9 @@ pub struct IterationRecord {
     pub constraint_regularization: Option<f64>,
     /// KKT factorizations that step took (inertia-correction attempts).
     pub factorizations: usize,
+    /// Iterative-refinement steps of that step's KKT solves (substitutions through the
+    /// factor after the first of each solve; second-order corrections included).
+    pub refinements: usize,
     /// Step size of the bound multipliers.
     pub alpha_du: f64,
     /// Step size of the primal variables (and of y).
@@ -76,7 +79,7 @@ pub struct IterationRecord {
 
 impl IterationRecord {
     /// IPOPT's header line for the log.
-    pub const HEADER: &'static str = "iter    objective    inf_pr   inf_du lg(mu)  ||d||  lg(rg) alpha_du alpha_pr  ls lg(dc) fac";
+    pub const HEADER: &'static str = "iter    objective    inf_pr   inf_du lg(mu)  ||d||  lg(rg) alpha_du alpha_pr  ls lg(dc) fac ref";
 }
 
 /// C's `%.{prec}e`: mantissa, `e`, sign and at least two exponent digits.
@@ -99,7 +102,7 @@ pub fn c_exp(v: f64, prec: usize) -> String {
 
 impl fmt::Display for IterationRecord {
     /// A row as IPOPT prints it, `%4d%c%14.7e %7.2e %7.2e %5.1f %7.2e %5s %7.2e %7.2e%c%3d`,
-    /// followed by lg(δ_c) and the number of factorizations.
+    /// followed by lg(δ_c), the number of factorizations and of refinement steps.
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let rg = match self.regularization {
             Some(d) if d > 0.0 => format!("{:5.1}", d.log10()),
@@ -111,7 +114,7 @@ impl fmt::Display for IterationRecord {
         };
         write!(
             f,
-            "{:4}{}{:>14} {:>7} {:>7} {:5.1} {:>7} {:>5} {:>7} {:>7}{}{:3} {} {:3}",
+            "{:4}{}{:>14} {:>7} {:>7} {:5.1} {:>7} {:>5} {:>7} {:>7}{}{:3} {} {:3} {:3}",
             self.iter,
             if self.restoration { 'r' } else { ' ' },
             c_exp(self.objective, 7),
@@ -125,7 +128,8 @@ impl fmt::Display for IterationRecord {
             self.step_kind.tag(),
             self.ls,
             dc,
-            self.factorizations
+            self.factorizations,
+            self.refinements
         )
     }
 }

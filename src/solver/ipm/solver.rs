@@ -257,6 +257,7 @@ impl<K: KktSolver> IpmSolver<K> {
             regularization: None,
             constraint_regularization: None,
             factorizations: 0,
+            refinements: 0,
             alpha_du: 0.0,
             alpha_pr: 0.0,
             step_kind: StepKind::Initial,
@@ -319,6 +320,7 @@ impl<K: KktSolver> IpmSolver<K> {
                     rec.regularization = None;
                     rec.constraint_regularization = None;
                     rec.factorizations = 0;
+                    rec.refinements = 0;
                     rec.alpha_du = 1.0;
                     rec.alpha_pr = 1.0;
                     rec.ls = 0;
@@ -338,6 +340,7 @@ impl<K: KktSolver> IpmSolver<K> {
                     rec.constraint_regularization =
                         (st.delta_c_step > 0.0).then_some(st.delta_c_step);
                     rec.factorizations = st.factorizations_step;
+                    rec.refinements = self.ws.refinements;
                     rec.alpha_pr = ls.alpha_pr;
                     rec.alpha_du = ls.alpha_du;
                     rec.step_kind = ls.kind;
@@ -360,6 +363,7 @@ impl<K: KktSolver> IpmSolver<K> {
                     rec.regularization = None;
                     rec.constraint_regularization = None;
                     rec.factorizations = 0;
+                    rec.refinements = 0;
                     rec.alpha_du = 1.0;
                     rec.alpha_pr = 1.0;
                     rec.ls = 0;

@@ -37,6 +37,9 @@ pub(crate) struct Workspace {
     /// The diagonal the KKT solves refine against on top of the factored matrix (n + m).
     pub refine_shift: Vec<f64>,
     pub filter: Filter,
+    /// Iterative-refinement steps of the KKT solves since the last direction began
+    /// (second-order corrections included).
+    pub refinements: usize,
     /// Whether f, ∇f, g, J and the residuals belong to the current x.
     pub evaluated: bool,
 }
@@ -72,6 +75,7 @@ impl Workspace {
             rhs: vec![0.0; n + m],
             refine_shift: vec![0.0; n + m],
             filter: Filter::with_capacity(2 * max_iter.min(100_000) + 8),
+            refinements: 0,
             evaluated: false,
         }
     }

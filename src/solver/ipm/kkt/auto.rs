@@ -73,6 +73,13 @@ impl KktSolver for AutoKkt {
         }
     }
 
+    fn refinement_steps(&self) -> usize {
+        match self {
+            Self::Staged(s) => s.refinement_steps(),
+            Self::General { solver, .. } => solver.refinement_steps(),
+        }
+    }
+
     fn set_refinement_shift(&mut self, shift: &[f64]) -> Result<(), KktError> {
         match self {
             Self::Staged(s) => s.set_refinement_shift(shift),

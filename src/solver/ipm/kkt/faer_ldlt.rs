@@ -241,6 +241,10 @@ impl KktSolver for FaerLdlt {
         self.refinement.set_shift(shift)
     }
 
+    fn refinement_steps(&self) -> usize {
+        self.refinement.steps()
+    }
+
     fn solve(&mut self, rhs: &mut [f64]) -> Result<f64, KktError> {
         let dim = self.pattern.dim();
         if rhs.len() != dim {

@@ -120,6 +120,13 @@ pub trait KktSolver: Sized + std::fmt::Debug {
     /// [`KktError::NotFactored`] after a failed factorization, [`KktError::Dimension`].
     fn solve(&mut self, rhs: &mut [f64]) -> Result<f64, KktError>;
 
+    /// The iterative-refinement steps of the last [`solve`](KktSolver::solve): the
+    /// substitutions through the factor after the first one (0 for a solver that does not
+    /// refine).
+    fn refinement_steps(&self) -> usize {
+        0
+    }
+
     /// Makes later [`solve`](KktSolver::solve)s refine against `K + diag(shift)` instead of
     /// the factored `K` (the factorization then only preconditions): a regularization that
     /// the factorization needed is kept out of the solution where refinement can remove it.

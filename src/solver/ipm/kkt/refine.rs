@@ -82,6 +82,8 @@ pub(crate) struct Refinement {
     /// [`KktSolver::set_refinement_shift`](super::KktSolver::set_refinement_shift)).
     shift: Vec<f64>,
     shifted: bool,
+    /// Refinement steps of the last solve.
+    steps: usize,
 }
 
 impl Refinement {
@@ -92,7 +94,13 @@ impl Refinement {
             solution: vec![0.0; dim],
             shift: vec![0.0; dim],
             shifted: false,
+            steps: 0,
         }
+    }
+
+    /// Refinement steps (substitutions after the first) of the last solve.
+    pub fn steps(&self) -> usize {
+        self.steps
     }
 
     /// Refines against the factored matrix itself again (called by every factorization).
@@ -133,6 +141,7 @@ impl Refinement {
         let b_norm = inf_norm(&self.rhs);
         self.solution.copy_from_slice(rhs);
         backsolve(&mut self.solution);
+        self.steps = 0;
         let mut ratio = f64::INFINITY;
         for _ in 0..=MAX_REFINEMENT_STEPS {
             pattern.mul_vec(values, &self.solution, &mut self.residual);
@@ -165,6 +174,7 @@ impl Refinement {
             }
             ratio = new_ratio;
             backsolve(&mut self.residual);
+            self.steps += 1;
             for (s, c) in self.solution.iter_mut().zip(&self.residual) {
                 *s += c;
             }
@@ -267,6 +277,11 @@ impl Equilibrated {
             }
         }
         all
+    }
+
+    /// Refinement steps of the last [`solve`](Self::solve).
+    pub fn refinement_steps(&self) -> usize {
+        self.refinement.steps()
     }
 
     /// [`KktSolver::set_refinement_shift`](super::KktSolver::set_refinement_shift) for a

@@ -332,6 +332,10 @@ impl KktSolver for SparseLdl {
         Ok(inertia)
     }
 
+    fn refinement_steps(&self) -> usize {
+        self.eq.refinement_steps()
+    }
+
     fn set_refinement_shift(&mut self, shift: &[f64]) -> Result<(), KktError> {
         self.eq.set_shift(shift)
     }
