@@ -68,3 +68,47 @@ fn same_optimum_as_ipopt() {
         );
     }
 }
+
+/// The vertical hop on a 16× finer grid (1,200 knots, h = 0.625 ms): the NLP's objective is
+/// the §4 cost weighted by h / 0.01 s, so that its multipliers do not grow with the grid.
+/// Unweighted, the native solver did not converge in 500 iterations (the take-off pin's
+/// multiplier reached 3e7 after one step); weighted it converges in 13, to the optimum IPOPT
+/// 3.11 finds on the unweighted problem (101,984.681938 in 11 iterations).
+#[test]
+fn the_stretched_vertical_hop_converges_with_the_time_weighted_cost() {
+    use hopper::app::pipeline::{Backend, default_native_options, solve_task};
+    use hopper::ocp::tasks::definition;
+    let task = definition("vertical-hop")
+        .expect("built-in")
+        .stretched(16)
+        .task()
+        .expect("valid task");
+    let nlp = HopperNlp::new(task.clone()).expect("valid task");
+    assert!((nlp.cost_scale() - 1.0 / 16.0).abs() < 1e-15);
+    let outcome =
+        solve_task(&task, &Backend::Native(default_native_options()), None).expect("solve runs");
+    assert_eq!(outcome.result.status, SolveStatus::Converged);
+    assert!(
+        outcome.result.iterations <= 30,
+        "{} iterations",
+        outcome.result.iterations
+    );
+    let record = &outcome.file.solver;
+    let cost = record.cost.expect("cost");
+    assert!((cost - 101_984.681_938).abs() < 1e-3, "cost {cost}");
+    // The NLP's objective is the weighted cost; the file reports the §4 cost and the §4
+    // problem's dual residual, which meets PROBLEM.md's 1e-6.
+    assert!((outcome.result.objective - cost / 16.0).abs() < 1e-6 * cost);
+    let dual = record.dual_infeasibility.expect("dual residual");
+    assert!(dual <= 1e-6, "dual residual {dual:e}");
+    assert!((dual - 16.0 * outcome.result.dual_infeasibility).abs() <= 1e-12 + 1e-9 * dual);
+}
+
+/// At the reference time step the objective is the §4 cost itself.
+#[test]
+fn built_in_tasks_have_the_unweighted_cost() {
+    for name in ["vertical-hop", "back-flip", "back-flip-physical"] {
+        let nlp = HopperNlp::new(builtin(name).expect("built-in")).expect("valid");
+        assert_eq!(nlp.cost_scale(), 1.0, "{name}");
+    }
+}

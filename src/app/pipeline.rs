@@ -295,16 +295,30 @@ pub fn solve_task_from(
         g.check(task)?;
         nlp.set_initial_trajectory(&g.x, &g.u, &g.lambda);
     }
+    // The NLP's objective is the §4 cost times `scale` (HopperNlp::cost_scale): its dual
+    // residual and complementarity are the §4 problem's times `scale`, so their tolerances
+    // are scaled alike and the §4 criteria are what a converged solve meets.
+    let scale = nlp.cost_scale();
     let result = match backend {
         Backend::Native(options) => {
+            let options = crate::solver::ipm::IpmOptions {
+                dual_inf_tol: options.dual_inf_tol * scale,
+                compl_inf_tol: options.compl_inf_tol * scale,
+                ..options.clone()
+            };
             let mut solver: crate::solver::ipm::IpmSolver =
-                crate::solver::ipm::IpmSolver::new(&nlp, options.clone())?;
+                crate::solver::ipm::IpmSolver::new(&nlp, options)?;
             solver.solve(&nlp, None, log)?
         }
         #[cfg(feature = "ipopt")]
         Backend::Ipopt(options) => {
             let _ = log;
-            crate::solver::ipopt::solve_ipopt(&nlp, options)?
+            let options = crate::solver::ipopt::IpoptOptions {
+                dual_inf_tol: options.dual_inf_tol * scale,
+                compl_inf_tol: options.compl_inf_tol * scale,
+                ..options.clone()
+            };
+            crate::solver::ipopt::solve_ipopt(&nlp, &options)?
         }
     };
     let solve_seconds = start.elapsed().as_secs_f64();
@@ -317,7 +331,7 @@ pub fn solve_task_from(
         solve_seconds: Some(solve_seconds),
         cost: Some(trajectory_cost(task, &traj.x, &traj.u)),
         max_constraint_violation: Some(res.max()),
-        dual_infeasibility: Some(result.dual_infeasibility),
+        dual_infeasibility: Some(result.dual_infeasibility / scale),
     };
     let file = solution_file(task, &traj, record);
     Ok(SolveOutcome {

@@ -21,6 +21,21 @@ use crate::ocp::layout::Layout;
 use crate::ocp::{OcpError, Scheme, StepKind, Task, Trajectory};
 use std::borrow::Cow;
 
+/// The time step the NLP's objective is scaled to, s: PROBLEM.md §1's h. The objective is the
+/// §4 cost times `h / REFERENCE_TIME_STEP` ([`HopperNlp::cost_scale`]).
+///
+/// The §4 cost is a plain sum over the knots, so the same motion on a grid F times finer
+/// costs about F times as much, and the multipliers of its constraints grow with it (and
+/// with the finer grid's sensitivities): on the vertical hop stretched 16× (1,200 knots) the
+/// foot pin's multiplier at take-off reaches 3e7 after the first step, the Hessian of the
+/// Lagrangian is dominated by it, and the interior-point method stalls in tiny steps (500
+/// iterations without converging). Weighting every knot by its share of time keeps the
+/// objective a time integral in units of the reference step, the multipliers O(1) in N, and
+/// leaves every task at h = 0.01 s exactly as it was (scale 1). Solvers see this scaled
+/// objective; [`crate::app::pipeline`] scales their dual and complementarity tolerances to
+/// match and reports the §4 cost and the unscaled dual residual.
+pub const REFERENCE_TIME_STEP: f64 = 0.01;
+
 /// A family with its place in the constraint vector and in the value arrays.
 struct Placed {
     family: Box<dyn ConstraintFamily>,
@@ -44,6 +59,8 @@ pub struct HopperNlp {
     initial: Vec<f64>,
     /// Whether the Hermite–Simpson pinned-foot forces λ_c are transcribed.
     pinned_forces: bool,
+    /// The objective's factor on the §4 cost, h / [`REFERENCE_TIME_STEP`].
+    cost_scale: f64,
 }
 
 /// Global indices of λx of every pinned-foot force λ_c (three per stance step).
@@ -181,6 +198,7 @@ impl HopperNlp {
             initial_extras(&task, &layout, pinned_forces, &mut initial);
         }
         Ok(Self {
+            cost_scale: task.params.h / REFERENCE_TIME_STEP,
             pinned_forces,
             task,
             layout,
@@ -192,6 +210,13 @@ impl HopperNlp {
             cost_hessian_len,
             initial,
         })
+    }
+
+    /// The factor of the NLP's objective on the §4 cost: h / [`REFERENCE_TIME_STEP`] (1 for
+    /// every built-in task). The NLP's multipliers are those of the §4 problem times this
+    /// factor, and so is its dual residual ∇f + Jᵀy − z.
+    pub fn cost_scale(&self) -> f64 {
+        self.cost_scale
     }
 
     /// The task this problem was built from.
@@ -322,7 +347,7 @@ impl Nlp for HopperNlp {
     }
 
     fn objective(&self, x: &[f64]) -> Result<f64, EvalError> {
-        let f = self.cost.value(&self.task, x);
+        let f = self.cost_scale * self.cost.value(&self.task, x);
         if f.is_finite() {
             Ok(f)
         } else {
@@ -332,6 +357,9 @@ impl Nlp for HopperNlp {
 
     fn gradient(&self, x: &[f64], grad: &mut [f64]) -> Result<(), EvalError> {
         self.cost.gradient(&self.task, x, grad);
+        if self.cost_scale != 1.0 {
+            grad.iter_mut().for_each(|g| *g *= self.cost_scale);
+        }
         Self::check_finite(grad, "objective gradient")
     }
 
@@ -368,7 +396,7 @@ impl Nlp for HopperNlp {
     ) -> Result<(), EvalError> {
         self.cost.hessian_values(
             &self.task,
-            objective_factor,
+            objective_factor * self.cost_scale,
             &mut values[..self.cost_hessian_len],
         );
         for p in &self.families {
