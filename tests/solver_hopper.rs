@@ -104,6 +104,33 @@ fn the_stretched_vertical_hop_converges_with_the_time_weighted_cost() {
     assert!((dual - 16.0 * outcome.result.dual_infeasibility).abs() <= 1e-12 + 1e-9 * dual);
 }
 
+/// The vertical hop on a 64× finer grid (4,800 knots, 57,596 variables): with the weighted
+/// cost and the static dual regularization scaled by (h / 0.01 s)², the native solver
+/// converges within the 30 iterations (18 measured, as many as IPOPT 3.11) to
+/// IPOPT's optimum (417,537.5997). With the regularization at its default 1e-10 it took 38,
+/// converging only linearly: refinement could not remove a regularization larger than the
+/// smallest eigenvalues of the KKT matrix's dual block.
+#[test]
+fn the_vertical_hop_converges_at_4800_knots() {
+    use hopper::app::pipeline::{Backend, default_native_options, solve_task};
+    use hopper::ocp::tasks::definition;
+    let task = definition("vertical-hop")
+        .expect("built-in")
+        .stretched(64)
+        .task()
+        .expect("valid task");
+    let outcome =
+        solve_task(&task, &Backend::Native(default_native_options()), None).expect("solve runs");
+    assert_eq!(outcome.result.status, SolveStatus::Converged);
+    assert!(
+        outcome.result.iterations <= 30,
+        "{} iterations",
+        outcome.result.iterations
+    );
+    let cost = outcome.file.solver.cost.expect("cost");
+    assert!((cost - 417_537.599_7).abs() < 1e-6 * cost, "cost {cost}");
+}
+
 /// At the reference time step the objective is the §4 cost itself.
 #[test]
 fn built_in_tasks_have_the_unweighted_cost() {

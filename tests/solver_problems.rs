@@ -553,6 +553,19 @@ fn structure_and_option_errors_are_typed() {
         IpmSolver::<hopper::solver::ipm::kkt::FaerLdlt>::new(&p, o),
         Err(IpmError::InvalidOption { name: "tol", .. })
     ));
+    for bad in [-1e-12, 1.0, f64::NAN] {
+        let o = IpmOptions {
+            static_dual_regularization: bad,
+            ..IpmOptions::default()
+        };
+        assert!(matches!(
+            IpmSolver::<hopper::solver::ipm::kkt::SparseLdl>::new(&p, o),
+            Err(IpmError::InvalidOption {
+                name: "static_dual_regularization",
+                ..
+            })
+        ));
+    }
     let mut s: IpmSolver = IpmSolver::new(&p, IpmOptions::default()).expect("valid");
     let short = [1.0; 3];
     let warm = WarmStart {

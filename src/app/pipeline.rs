@@ -297,13 +297,20 @@ pub fn solve_task_from(
     }
     // The NLP's objective is the §4 cost times `scale` (HopperNlp::cost_scale): its dual
     // residual and complementarity are the §4 problem's times `scale`, so their tolerances
-    // are scaled alike and the §4 criteria are what a converged solve meets.
+    // are scaled alike and the §4 criteria are what a converged solve meets. On a finer
+    // grid the smallest eigenvalues of the KKT matrix's dual block shrink like h² (the foot
+    // pins against the collocation of the positions), below the native solver's static
+    // regularization, which refinement then cannot remove: the directions become inexact
+    // and the iterations converge only linearly (4,800 knots: 38 iterations, and none at
+    // 19,200). Scaled by scale², the regularization stays below them.
     let scale = nlp.cost_scale();
     let result = match backend {
         Backend::Native(options) => {
             let options = crate::solver::ipm::IpmOptions {
                 dual_inf_tol: options.dual_inf_tol * scale,
                 compl_inf_tol: options.compl_inf_tol * scale,
+                static_dual_regularization: options.static_dual_regularization
+                    * scale.min(1.0).powi(2),
                 ..options.clone()
             };
             let mut solver: crate::solver::ipm::IpmSolver =

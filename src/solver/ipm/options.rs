@@ -55,6 +55,12 @@ pub struct IpmOptions {
     pub warm_start_bound_push: f64,
     /// Lower limit of warm-start bound multipliers (default 1e-3).
     pub warm_start_mult_bound_push: f64,
+    /// Static regularization δ_d subtracted from the dual block of the (equilibrated) KKT
+    /// matrix before every factorization (default 1e-10). The unpivoted factorizations need
+    /// it; iterative refinement removes it from the directions, as long as it stays below
+    /// the dual block's smallest eigenvalues. Those shrink on fine time grids (like h² on
+    /// the hopper's stance): `hopper` lowers it there.
+    pub static_dual_regularization: f64,
     /// Whether the restoration phase may be entered (default true; it is switched off
     /// inside the restoration phase itself).
     pub restoration: bool,
@@ -88,6 +94,7 @@ impl Default for IpmOptions {
             max_soc: 4,
             warm_start_bound_push: 1e-3,
             warm_start_mult_bound_push: 1e-3,
+            static_dual_regularization: crate::solver::ipm::kkt::refine::STATIC_DUAL_REGULARIZATION,
             restoration: true,
             preallocate_restoration: false,
         }
@@ -132,6 +139,13 @@ impl IpmOptions {
         )?;
         if self.kappa_sigma.is_nan() || self.kappa_sigma < 1.0 {
             return Err(invalid("kappa_sigma", self.kappa_sigma, "must be ≥ 1"));
+        }
+        if !(self.static_dual_regularization >= 0.0 && self.static_dual_regularization < 1.0) {
+            return Err(invalid(
+                "static_dual_regularization",
+                self.static_dual_regularization,
+                "must lie in [0, 1)",
+            ));
         }
         Ok(())
     }

@@ -84,7 +84,8 @@ impl<K: KktSolver> IpmSolver<K> {
         options.validate()?;
         let layout = Layout::new(nlp)?;
         let asm = KktAssembly::new(&layout, nlp.stage_structure())?;
-        let linear = K::new(&asm.pattern)?;
+        let mut linear = K::new(&asm.pattern)?;
+        linear.set_dual_regularization(options.static_dual_regularization);
         let ws = Workspace::new(&layout, options.max_iter);
         let resto_buf = RestorationBuffers::new(&layout);
         let mut solver = Self {
@@ -118,6 +119,8 @@ impl<K: KktSolver> IpmSolver<K> {
     /// [`IpmError::InvalidOption`].
     pub fn set_options(&mut self, options: IpmOptions) -> Result<(), IpmError> {
         options.validate()?;
+        self.linear
+            .set_dual_regularization(options.static_dual_regularization);
         self.options = options;
         Ok(())
     }

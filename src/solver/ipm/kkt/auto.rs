@@ -73,6 +73,13 @@ impl KktSolver for AutoKkt {
         }
     }
 
+    fn set_dual_regularization(&mut self, delta: f64) {
+        match self {
+            Self::Staged(s) => s.set_dual_regularization(delta),
+            Self::General { solver, .. } => solver.set_dual_regularization(delta),
+        }
+    }
+
     fn refinement_steps(&self) -> usize {
         match self {
             Self::Staged(s) => s.refinement_steps(),

@@ -62,7 +62,7 @@ use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::sparse::SymbolicSparseColMatRef;
 use faer::sparse::linalg::amd;
 
-use super::refine::{Equilibrated, count_pivot, static_regularization};
+use super::refine::{Equilibrated, count_pivot, set_dual_entries, static_regularization};
 use super::{Inertia, KktError, KktPattern, KktSolver};
 
 /// Bunch–Kaufman's pivot threshold (1 + √17)/8, which minimizes the bound on element growth.
@@ -717,6 +717,15 @@ impl KktSolver for BlockLdl {
 
     fn refinement_steps(&self) -> usize {
         self.eq.refinement_steps()
+    }
+
+    fn set_dual_regularization(&mut self, delta: f64) {
+        let dual = self.pattern.dual_rows();
+        set_dual_entries(
+            &mut self.f.reg,
+            self.f.init_perm.iter().map(|&i| dual[i]),
+            delta,
+        );
     }
 
     fn set_refinement_shift(&mut self, shift: &[f64]) -> Result<(), KktError> {

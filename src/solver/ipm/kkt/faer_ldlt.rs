@@ -20,7 +20,9 @@ use faer::sparse::linalg::cholesky::{
 use faer::sparse::{SparseColMatRef, SymbolicSparseColMat};
 use faer::{Conj, MatMut, Par, Side};
 
-use super::refine::{Refinement, count_pivot, row_max, static_regularization};
+use super::refine::{
+    Refinement, STATIC_DUAL_REGULARIZATION, count_pivot, row_max, static_regularization,
+};
 use super::{Inertia, KktError, KktPattern, KktSolver};
 
 /// Which of faer's two numeric factorizations to use.
@@ -50,6 +52,8 @@ pub struct FaerLdlt {
     max_abs: f64,
     row_max: Vec<f64>,
     factored: bool,
+    /// δ_d subtracted from the dual diagonal before factoring.
+    dual_regularization: f64,
 }
 
 /// One solve with the factorization (no refinement).
@@ -184,6 +188,7 @@ impl FaerLdlt {
             max_abs: 0.0,
             row_max: vec![0.0; dim],
             factored: false,
+            dual_regularization: STATIC_DUAL_REGULARIZATION,
         })
     }
 }
@@ -206,7 +211,11 @@ impl KktSolver for FaerLdlt {
         self.regularized.copy_from_slice(values);
         self.max_abs = row_max(&self.pattern, values, &mut self.row_max);
         for (i, &slot) in self.pattern.diag_slots().iter().enumerate() {
-            self.regularized[slot] += static_regularization(self.pattern.dual_rows()[i]);
+            self.regularized[slot] += if self.pattern.dual_rows()[i] {
+                -self.dual_regularization
+            } else {
+                static_regularization(false)
+            };
         }
         let matrix = SparseColMatRef::new(self.structure.as_ref(), &self.regularized);
         let stack = MemStack::new(&mut self.mem);
@@ -243,6 +252,10 @@ impl KktSolver for FaerLdlt {
 
     fn refinement_steps(&self) -> usize {
         self.refinement.steps()
+    }
+
+    fn set_dual_regularization(&mut self, delta: f64) {
+        self.dual_regularization = delta;
     }
 
     fn solve(&mut self, rhs: &mut [f64]) -> Result<f64, KktError> {

@@ -31,7 +31,7 @@ pub mod auto;
 pub mod block_ldl;
 pub mod faer_ldlt;
 pub mod pattern;
-mod refine;
+pub mod refine;
 pub mod sparse_ldl;
 
 pub use auto::AutoKkt;
@@ -125,6 +125,16 @@ pub trait KktSolver: Sized + std::fmt::Debug {
     /// refine).
     fn refinement_steps(&self) -> usize {
         0
+    }
+
+    /// Replaces the static regularization δ_d subtracted from the diagonal of the dual block
+    /// before every factorization (default [`refine::STATIC_DUAL_REGULARIZATION`], on the
+    /// equilibrated matrix where the solver equilibrates; `delta` ≥ 0). Refinement removes
+    /// it from the solutions as far as it converges, which it does not once δ_d exceeds the
+    /// smallest eigenvalues of the dual block. A solver without static regularization
+    /// ignores it.
+    fn set_dual_regularization(&mut self, delta: f64) {
+        let _ = delta;
     }
 
     /// Makes later [`solve`](KktSolver::solve)s refine against `K + diag(shift)` instead of

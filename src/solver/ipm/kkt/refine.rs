@@ -4,8 +4,10 @@
 use super::{Inertia, KktError, KktPattern};
 use crate::solver::ipm::algebra::inf_norm;
 
-/// Static regularization subtracted from the diagonal of the dual block before factoring.
-pub(crate) const STATIC_DUAL_REGULARIZATION: f64 = 1e-10;
+/// Static regularization subtracted from the diagonal of the dual block before factoring
+/// (the default; [`KktSolver::set_dual_regularization`](super::KktSolver::set_dual_regularization)
+/// replaces it).
+pub const STATIC_DUAL_REGULARIZATION: f64 = 1e-10;
 /// Static regularization added to the diagonal of the primal block before factoring, so
 /// that a variable with a structurally zero diagonal (no curvature, no bound) that the
 /// ordering eliminates before its constraints does not give an exact zero pivot.
@@ -18,12 +20,22 @@ const MAX_REFINEMENT_STEPS: usize = 10;
 /// Refinement stops once the relative residual is below this.
 const REFINEMENT_TOLERANCE: f64 = 1e-15;
 
-/// The static regularization of row `i` (`+δ_p` primal, `−δ_d` dual).
+/// The static regularization of a row with the default δ_d (`+δ_p` primal, `−δ_d` dual).
 pub(crate) fn static_regularization(dual: bool) -> f64 {
     if dual {
         -STATIC_DUAL_REGULARIZATION
     } else {
         STATIC_PRIMAL_REGULARIZATION
+    }
+}
+
+/// Replaces the dual entries (negative) of a regularization vector by `−delta`; `dual[i]`
+/// says whether entry `i` is dual. For the solvers' `set_dual_regularization`.
+pub(crate) fn set_dual_entries(reg: &mut [f64], dual: impl Iterator<Item = bool>, delta: f64) {
+    for (r, d) in reg.iter_mut().zip(dual) {
+        if d {
+            *r = -delta;
+        }
     }
 }
 

@@ -16,7 +16,7 @@ use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::sparse::SymbolicSparseColMatRef;
 use faer::sparse::linalg::amd;
 
-use super::refine::{Equilibrated, count_pivot, static_regularization};
+use super::refine::{Equilibrated, count_pivot, set_dual_entries, static_regularization};
 use super::{Inertia, KktError, KktPattern, KktSolver};
 
 /// The numeric factor and what its substitutions need.
@@ -334,6 +334,11 @@ impl KktSolver for SparseLdl {
 
     fn refinement_steps(&self) -> usize {
         self.eq.refinement_steps()
+    }
+
+    fn set_dual_regularization(&mut self, delta: f64) {
+        let dual = self.pattern.dual_rows();
+        set_dual_entries(&mut self.reg, self.f.fwd.iter().map(|&i| dual[i]), delta);
     }
 
     fn set_refinement_shift(&mut self, shift: &[f64]) -> Result<(), KktError> {
