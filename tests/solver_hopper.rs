@@ -69,6 +69,29 @@ fn same_optimum_as_ipopt() {
     }
 }
 
+/// The vertical hop stretched `factor` times, solved by the native solver through the
+/// pipeline as `hopper solve --stretch` does; asserts convergence within the 30
+/// iterations.
+fn stretched_vertical_hop(
+    factor: usize,
+) -> (hopper::ocp::Task, hopper::app::pipeline::SolveOutcome) {
+    use hopper::app::pipeline::{Backend, default_native_options, solve_task};
+    let task = hopper::ocp::tasks::definition("vertical-hop")
+        .expect("built-in")
+        .stretched(factor)
+        .task()
+        .expect("valid task");
+    let outcome =
+        solve_task(&task, &Backend::Native(default_native_options()), None).expect("solve runs");
+    assert_eq!(outcome.result.status, SolveStatus::Converged, "×{factor}");
+    assert!(
+        outcome.result.iterations <= 30,
+        "×{factor}: {} iterations",
+        outcome.result.iterations
+    );
+    (task, outcome)
+}
+
 /// The vertical hop on a 16× finer grid (1,200 knots, h = 0.625 ms): the NLP's objective is
 /// the §4 cost weighted by h / 0.01 s, so that its multipliers do not grow with the grid.
 /// Unweighted, the native solver did not converge in 500 iterations (the take-off pin's
@@ -76,23 +99,9 @@ fn same_optimum_as_ipopt() {
 /// 3.11 finds on the unweighted problem (101,984.681938 in 11 iterations).
 #[test]
 fn the_stretched_vertical_hop_converges_with_the_time_weighted_cost() {
-    use hopper::app::pipeline::{Backend, default_native_options, solve_task};
-    use hopper::ocp::tasks::definition;
-    let task = definition("vertical-hop")
-        .expect("built-in")
-        .stretched(16)
-        .task()
-        .expect("valid task");
-    let nlp = HopperNlp::new(task.clone()).expect("valid task");
+    let (task, outcome) = stretched_vertical_hop(16);
+    let nlp = HopperNlp::new(task).expect("valid task");
     assert!((nlp.cost_scale() - 1.0 / 16.0).abs() < 1e-15);
-    let outcome =
-        solve_task(&task, &Backend::Native(default_native_options()), None).expect("solve runs");
-    assert_eq!(outcome.result.status, SolveStatus::Converged);
-    assert!(
-        outcome.result.iterations <= 30,
-        "{} iterations",
-        outcome.result.iterations
-    );
     let record = &outcome.file.solver;
     let cost = record.cost.expect("cost");
     assert!((cost - 101_984.681_938).abs() < 1e-3, "cost {cost}");
@@ -112,21 +121,7 @@ fn the_stretched_vertical_hop_converges_with_the_time_weighted_cost() {
 /// smallest eigenvalues of the KKT matrix's dual block.
 #[test]
 fn the_vertical_hop_converges_at_4800_knots() {
-    use hopper::app::pipeline::{Backend, default_native_options, solve_task};
-    use hopper::ocp::tasks::definition;
-    let task = definition("vertical-hop")
-        .expect("built-in")
-        .stretched(64)
-        .task()
-        .expect("valid task");
-    let outcome =
-        solve_task(&task, &Backend::Native(default_native_options()), None).expect("solve runs");
-    assert_eq!(outcome.result.status, SolveStatus::Converged);
-    assert!(
-        outcome.result.iterations <= 30,
-        "{} iterations",
-        outcome.result.iterations
-    );
+    let (_, outcome) = stretched_vertical_hop(64);
     let cost = outcome.file.solver.cost.expect("cost");
     assert!((cost - 417_537.599_7).abs() < 1e-6 * cost, "cost {cost}");
 }

@@ -42,17 +42,26 @@ pub(crate) fn set_dual_entries(reg: &mut [f64], dual: impl Iterator<Item = bool>
 /// The largest absolute entry of every row (both triangles) into `row_max`; returns the
 /// largest entry overall.
 pub(crate) fn row_max(pattern: &KktPattern, values: &[f64], row_max: &mut [f64]) -> f64 {
+    fold_row_max(pattern, row_max, |p, _, _| values[p])
+}
+
+/// The largest absolute value of `entry(slot, row, col)` over every row (both triangles of
+/// the symmetric pattern) into `row_max`; returns the largest overall. `entry` is called
+/// once per stored entry, column by column.
+fn fold_row_max(
+    pattern: &KktPattern,
+    row_max: &mut [f64],
+    mut entry: impl FnMut(usize, usize, usize) -> f64,
+) -> f64 {
     row_max.fill(0.0);
     let (ptr, rows) = (pattern.col_ptr(), pattern.row_idx());
     let mut all = 0.0f64;
     // Plain comparisons (not f64::max): NaN entries are caught by the factorization.
     for j in 0..pattern.dim() {
         let mut col = 0.0f64;
-        for (&i, &v) in rows[ptr[j]..ptr[j + 1]]
-            .iter()
-            .zip(&values[ptr[j]..ptr[j + 1]])
-        {
-            let a = v.abs();
+        let range = ptr[j]..ptr[j + 1];
+        for (p, &i) in range.clone().zip(&rows[range]) {
+            let a = entry(p, i, j).abs();
             if a > row_max[i] {
                 row_max[i] = a;
             }
@@ -258,37 +267,11 @@ impl Equilibrated {
         row_max: &mut [f64],
     ) -> f64 {
         let scale = &self.scale;
-        let (ptr, rows) = (pattern.col_ptr(), pattern.row_idx());
-        row_max.fill(0.0);
-        let mut all = 0.0f64;
-        for j in 0..pattern.dim() {
-            let sj = scale[j];
-            let mut col = 0.0f64;
-            let range = ptr[j]..ptr[j + 1];
-            for ((&i, &v), out) in rows[range.clone()]
-                .iter()
-                .zip(&values[range.clone()])
-                .zip(&mut scaled[range])
-            {
-                let x = v * scale[i] * sj;
-                *out = x;
-                // Plain comparisons (not f64::max): NaN entries are caught by the pivots.
-                let a = x.abs();
-                if a > row_max[i] {
-                    row_max[i] = a;
-                }
-                if a > col {
-                    col = a;
-                }
-            }
-            if col > row_max[j] {
-                row_max[j] = col;
-            }
-            if col > all {
-                all = col;
-            }
-        }
-        all
+        fold_row_max(pattern, row_max, |p, i, j| {
+            let x = values[p] * scale[i] * scale[j];
+            scaled[p] = x;
+            x
+        })
     }
 
     /// Refinement steps of the last [`solve`](Self::solve).
