@@ -27,13 +27,14 @@ use std::borrow::Cow;
 /// The §4 cost is a plain sum over the knots, so the same motion on a grid F times finer
 /// costs about F times as much, and the multipliers of its constraints grow with it (and
 /// with the finer grid's sensitivities): on the vertical hop stretched 16× (1,200 knots) the
-/// foot pin's multiplier at take-off reaches 3e7 after the first step, the Hessian of the
-/// Lagrangian is dominated by it, and the interior-point method stalls in tiny steps (500
-/// iterations without converging). Weighting every knot by its share of time keeps the
-/// objective a time integral in units of the reference step, the multipliers O(1) in N, and
-/// leaves every task at h = 0.01 s exactly as it was (scale 1). Solvers see this scaled
-/// objective; [`crate::app::pipeline`] scales their dual and complementarity tolerances to
-/// match and reports the §4 cost and the unscaled dual residual.
+/// foot pin's multiplier at take-off reached 3e7 after the first step, the Hessian of the
+/// Lagrangian was dominated by it, and the native solver needed 68 iterations (at 4,800
+/// knots it did not converge in 500). Weighting every knot by its share of time keeps the
+/// objective a time integral in units of the reference step, so that the cost no longer
+/// inflates the multipliers as N grows, and leaves every task at h = 0.01 s exactly as it
+/// was (scale 1). Solvers see this scaled objective; a caller that judges a solve by §4's
+/// criteria scales the dual and complementarity tolerances by the same factor and divides
+/// the dual residual by it (as `hopper`'s jobs do).
 pub const REFERENCE_TIME_STEP: f64 = 0.01;
 
 /// A family with its place in the constraint vector and in the value arrays.
