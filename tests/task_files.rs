@@ -105,8 +105,7 @@ fn task_show_round_trips_every_builtin_exactly() {
 /// define equal tasks, checked above).
 #[test]
 fn a_shown_file_solves_to_the_builtins_optimum() {
-    let dir = std::env::temp_dir().join(format!("hopper-test-taskshow-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = scratch_dir("taskshow");
     for name in ["vertical-hop", "dynamics"] {
         let out = hopper(&["task", "show", name]);
         assert!(out.status.success());
@@ -271,6 +270,13 @@ zero_controls = false               # default false: u = 0 at every step (the dy
     assert_eq!(def.options, builtin.options);
 }
 
+/// A fresh directory of this test process for the test named `tag` (removed by the test).
+fn scratch_dir(tag: &str) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("hopper-test-{tag}-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
 fn hopper(args: &[&str]) -> std::process::Output {
     Command::new(env!("CARGO_BIN_EXE_hopper"))
         .args(args)
@@ -281,7 +287,7 @@ fn hopper(args: &[&str]) -> std::process::Output {
 /// Every shipped example solves (exit 0) and its solution file verifies.
 #[test]
 fn every_example_task_solves_and_verifies() {
-    let dir = std::env::temp_dir().join(format!("hopper-test-examples-{}", std::process::id()));
+    let dir = scratch_dir("examples");
     let examples = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/tasks");
     let mut files: Vec<_> = std::fs::read_dir(&examples)
         .unwrap()
@@ -522,8 +528,7 @@ fn more_knots_than_memory_allows_is_refused_with_the_estimate() {
 
 #[test]
 fn a_bad_file_exits_with_status_2_and_one_line() {
-    let dir = std::env::temp_dir().join(format!("hopper-test-badtask-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = scratch_dir("badtask");
     let file = dir.join("bad.toml");
     std::fs::write(&file, GOOD.replacen("friction = 0.8", "friction = -1", 1)).unwrap();
     for cmd in [
@@ -551,8 +556,7 @@ fn a_bad_file_exits_with_status_2_and_one_line() {
 /// written with that status.
 #[test]
 fn an_impossible_task_is_solved_to_an_honest_infeasible() {
-    let dir = std::env::temp_dir().join(format!("hopper-test-impossible-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = scratch_dir("impossible");
     let mut def = definition("back-flip").unwrap();
     def.name = "weak-back-flip".into();
     def.options.torque_limit = Some([1.0, 1.0]);
@@ -575,8 +579,7 @@ fn an_impossible_task_is_solved_to_an_honest_infeasible() {
 /// `simulate` and `report --tasks` take task files as `solve` does.
 #[test]
 fn simulate_and_report_take_task_files() {
-    let dir = std::env::temp_dir().join(format!("hopper-test-filejobs-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = scratch_dir("filejobs");
     let mut def = definition("dynamics").unwrap();
     def.name = "short-pendulum".into();
     def.description = "the pure-dynamics check, 20 knots".into();
