@@ -94,7 +94,7 @@ impl Default for IpmOptions {
             max_soc: 4,
             warm_start_bound_push: 1e-3,
             warm_start_mult_bound_push: 1e-3,
-            static_dual_regularization: crate::solver::ipm::kkt::refine::STATIC_DUAL_REGULARIZATION,
+            static_dual_regularization: crate::solver::ipm::kkt::STATIC_DUAL_REGULARIZATION,
             restoration: true,
             preallocate_restoration: false,
         }

@@ -31,13 +31,14 @@ pub mod auto;
 pub mod block_ldl;
 pub mod faer_ldlt;
 pub mod pattern;
-pub mod refine;
+mod refine;
 pub mod sparse_ldl;
 
 pub use auto::AutoKkt;
 pub use block_ldl::BlockLdl;
 pub use faer_ldlt::{FactorizationKind, FaerLdlt};
 pub use pattern::KktPattern;
+pub use refine::STATIC_DUAL_REGULARIZATION;
 pub use sparse_ldl::SparseLdl;
 
 use thiserror::Error;
@@ -128,7 +129,7 @@ pub trait KktSolver: Sized + std::fmt::Debug {
     }
 
     /// Replaces the static regularization δ_d subtracted from the diagonal of the dual block
-    /// before every factorization (default [`refine::STATIC_DUAL_REGULARIZATION`], on the
+    /// before every factorization (default [`STATIC_DUAL_REGULARIZATION`], on the
     /// equilibrated matrix where the solver equilibrates; `delta` ≥ 0). Refinement removes
     /// it from the solutions as far as it converges, which it does not once δ_d exceeds the
     /// smallest eigenvalues of the dual block. A solver without static regularization
