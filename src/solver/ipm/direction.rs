@@ -4,13 +4,13 @@
 
 use super::algebra::all_finite;
 use super::constants::*;
+use super::iteration::Iteration;
 use super::kkt::{Inertia, KktSolver};
 use super::problem::RowKind;
 use super::residuals::barrier_gradient;
-use super::solver::IpmSolver;
 use super::workspace::State;
 
-impl<K: KktSolver> IpmSolver<K> {
+impl<K: KktSolver> Iteration<K> {
     /// Assembles and factors the KKT matrix with IPOPT's inertia correction (Algorithm
     /// IC), then computes the full search direction into `ws.dir`. Returns δ_w, or `None`
     /// if no perturbation gives the right inertia (the restoration phase is next).

@@ -4,12 +4,12 @@
 use super::algebra::{all_finite, inf_norm};
 use super::constants::*;
 use super::direction::expected_inertia;
+use super::iteration::{Iteration, WarmStart};
 use super::kkt::KktSolver;
 use super::problem::RowKind;
-use super::solver::{IpmSolver, WarmStart};
 use crate::solver::{EvalError, Nlp};
 
-impl<K: KktSolver> IpmSolver<K> {
+impl<K: KktSolver> Iteration<K> {
     /// Evaluates f, ∇f, g and J at the current x.
     pub(crate) fn evaluate_current(&mut self, nlp: &dyn Nlp) -> Result<(), EvalError> {
         let ws = &mut self.ws;

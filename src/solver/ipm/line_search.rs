@@ -5,15 +5,15 @@ use super::algebra::{all_finite, dot, residual_l1};
 use super::constants::*;
 use super::filter::Filter;
 use super::iterate::Iterate;
+use super::iteration::Iteration;
 use super::kkt::KktSolver;
 use super::log::StepKind;
 use super::problem::Layout;
 use super::residuals::{barrier_objective, constraint_residual};
-use super::solver::IpmSolver;
 use super::workspace::State;
 use crate::solver::{EvalError, Nlp};
 
-impl<K: KktSolver> IpmSolver<K> {
+impl<K: KktSolver> Iteration<K> {
     /// The filter line search with second-order corrections (Wächter & Biegler 2006,
     /// Algorithm A, steps ). On success the trial point (primal, y and bound
     /// multipliers) is in `ws.trial` with f and g evaluated there. `None` means α fell

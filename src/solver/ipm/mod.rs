@@ -26,11 +26,13 @@
 //!   pattern with the stage structure of an optimal control problem, the block-tridiagonal
 //!   [`BlockLdl`](kkt::BlockLdl) with Bunch–Kaufman pivoting ([`AutoKkt`](kkt::AutoKkt)
 //!   picks it where the pattern's stages allow, `IpmSolver<AutoKkt>`).
-//! - `solver`: [`IpmSolver`]: initialization (bound push, least-squares multipliers),
-//!   inertia correction (Algorithm IC), fraction-to-the-boundary rule, filter line search
-//!   with switching condition, Armijo and second-order corrections, monotone barrier
-//!   update, κ_σ safeguard of the bound multipliers.
-//! - `restoration`: the ℓ1 feasibility restoration phase, solved by the same method.
+//! - `solver`: [`IpmSolver`], the core iteration with its restoration phase.
+//! - `iteration`: the core iteration (Algorithm A) and its parts `init` (bound push,
+//!   least-squares multipliers), `direction` (inertia correction, Algorithm IC) and
+//!   `line_search` (fraction to the boundary, filter line search with switching condition,
+//!   Armijo and second-order corrections); monotone barrier update, κ_σ safeguard of the
+//!   bound multipliers. It reaches the restoration phase only through a narrow trait.
+//! - `restoration`: the ℓ1 feasibility restoration phase, solved by the same iteration.
 //! - [`log`]: [`IterationRecord`], one row of IPOPT's iteration log.
 //!
 //! Sign convention (that of [`crate::nlp`]): `∇f + Jᵀy − z_L + z_U = 0` at a
@@ -58,6 +60,7 @@ mod error;
 mod filter;
 mod init;
 mod iterate;
+mod iteration;
 pub mod kkt;
 mod line_search;
 pub mod log;

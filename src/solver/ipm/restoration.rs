@@ -13,17 +13,22 @@
 //! (augmented by x_R) accepts the point and θ has fallen to κ_resto θ(x_R). If it instead
 //! converges to a minimizer of the infeasibility with θ above the constraint tolerance,
 //! the problem is locally infeasible.
+//!
+//! [`Restoration`] is the iteration's [`RestorationPhase`]: it sees only the
+//! [`RestorationEntry`] the iteration hands it and writes the restored point back; its own
+//! solver is an [`Iteration`] of the ℓ1 problem without a restoration phase.
 
 use super::IpmError;
 use super::algebra::inf_norm;
-use super::constants::*;
 use super::iterate::Iterate;
+use super::iteration::{
+    Iteration, NoRestoration, Outcome, RestorationEntry, RestorationPhase, WarmStart,
+};
 use super::kkt::KktSolver;
 use super::log::IterationRecord;
+use super::options::IpmOptions;
 use super::problem::{Layout, RowKind};
 use super::residuals::barrier_objective;
-use super::solver::{IpmSolver, Outcome, WarmStart};
-use super::workspace::State;
 use crate::solver::{EvalError, Nlp, SparsityPattern};
 use std::borrow::Cow;
 
@@ -37,7 +42,7 @@ const BOUND_MULT_RESET: f64 = 1000.0;
 
 /// Vectors of the restoration phase, allocated with the solver.
 #[derive(Debug, Clone)]
-pub(crate) struct RestorationBuffers {
+struct RestorationBuffers {
     x_ref: Vec<f64>,
     dr2: Vec<f64>,
     x0: Vec<f64>,
@@ -48,7 +53,7 @@ pub(crate) struct RestorationBuffers {
 }
 
 impl RestorationBuffers {
-    pub fn new(layout: &Layout) -> Self {
+    fn new(layout: &Layout) -> Self {
         let (n, m) = (layout.n, layout.m);
         Self {
             x_ref: vec![0.0; n],
@@ -169,90 +174,119 @@ impl Nlp for RestorationNlp<'_> {
     }
 }
 
-impl<K: KktSolver> IpmSolver<K> {
-    /// The solver of the restoration problem of `nlp` (restoration switched off inside),
-    /// built on the first entry into the restoration phase or ahead of any iteration
-    /// ([`IpmOptions::preallocate_restoration`]); its bounds and options are set again at
-    /// every entry.
-    ///
-    /// [`IpmOptions::preallocate_restoration`]: super::IpmOptions::preallocate_restoration
-    pub(crate) fn restoration_solver(&self, nlp: &dyn Nlp) -> Result<IpmSolver<K>, IpmError> {
-        let resto_nlp = RestorationNlp {
-            orig: nlp,
-            layout: &self.layout,
-            x_ref: &self.resto_buf.x_ref,
-            dr2: &self.resto_buf.dr2,
-            zeta: 1.0,
-        };
-        let mut options = self.options.clone();
-        options.restoration = false;
-        options.preallocate_restoration = false;
-        IpmSolver::<K>::new(&resto_nlp, options)
+/// The restoration phase of one problem structure: its buffers, and the solver of its ℓ1
+/// problem (built on the first entry, or ahead by [`prepare`](Self::prepare)).
+#[derive(Debug)]
+pub(crate) struct Restoration<K: KktSolver> {
+    solver: Option<Box<Iteration<K>>>,
+    buf: RestorationBuffers,
+}
+
+impl<K: KktSolver> Restoration<K> {
+    /// The phase of a problem with `layout`; allocates its buffers, not its solver.
+    pub fn new(layout: &Layout) -> Self {
+        Self {
+            solver: None,
+            buf: RestorationBuffers::new(layout),
+        }
     }
 
-    /// Runs the restoration phase from the current iterate. On success the current
-    /// iterate is the restored point with f, ∇f, g and J evaluated; otherwise the outcome
-    /// to report. The iterations taken are added to `st.iter`.
-    pub(crate) fn restore(
+    /// Builds the restoration problem's solver ahead of any iteration
+    /// ([`IpmOptions::preallocate_restoration`]).
+    ///
+    /// # Errors
+    /// [`IpmError`] if the restoration problem's structure cannot be analysed.
+    pub fn prepare(
         &mut self,
         nlp: &dyn Nlp,
-        st: &mut State,
+        layout: &Layout,
+        options: &IpmOptions,
+    ) -> Result<(), IpmError> {
+        if self.solver.is_none() {
+            self.solver = Some(Box::new(self.build(nlp, layout, options)?));
+        }
+        Ok(())
+    }
+
+    /// The solver of the restoration problem of `nlp` (restoration switched off inside);
+    /// its bounds and options are set again at every entry.
+    fn build(
+        &self,
+        nlp: &dyn Nlp,
+        layout: &Layout,
+        options: &IpmOptions,
+    ) -> Result<Iteration<K>, IpmError> {
+        let resto_nlp = RestorationNlp {
+            orig: nlp,
+            layout,
+            x_ref: &self.buf.x_ref,
+            dr2: &self.buf.dr2,
+            zeta: 1.0,
+        };
+        let mut options = options.clone();
+        options.restoration = false;
+        options.preallocate_restoration = false;
+        Iteration::<K>::new(&resto_nlp, options)
+    }
+
+    /// The starting point of the restoration problem at the entry point: x = x_R, p and n
+    /// from the quadratic of IPOPT's `RestoIterateInitializer`, bound multipliers of x from
+    /// the entry capped at ρ, those of p and n μ/p and μ/n.
+    fn starting_point(&mut self, entry: &RestorationEntry<'_>) {
+        let (layout, it, mu) = (entry.layout, entry.it, entry.mu);
+        let (n, m) = (layout.n, layout.m);
+        let b = &mut self.buf;
+        b.x_ref.copy_from_slice(&it.x);
+        for j in 0..n {
+            b.dr2[j] = (1.0f64).min(1.0 / it.x[j].abs()).powi(2);
+        }
+        b.x0[..n].copy_from_slice(&it.x);
+        b.zl0.fill(0.0);
+        b.zu0.fill(0.0);
+        for (k, &j) in layout.x_lower.iter().enumerate() {
+            b.zl0[j] = it.zl[k].min(RHO);
+        }
+        for (k, &j) in layout.x_upper.iter().enumerate() {
+            b.zu0[j] = it.zu[k].min(RHO);
+        }
+        for i in 0..m {
+            let c = entry.c[i];
+            let a = (mu - RHO * c) / (2.0 * RHO);
+            let nn = a + (a * a + mu * c / (2.0 * RHO)).sqrt();
+            let pp = c + nn;
+            b.x0[n + i] = pp;
+            b.x0[n + m + i] = nn;
+            b.zl0[n + i] = mu / pp;
+            b.zl0[n + m + i] = mu / nn;
+        }
+        b.y0.fill(0.0);
+    }
+}
+
+impl<K: KktSolver> RestorationPhase for Restoration<K> {
+    fn restore(
+        &mut self,
+        nlp: &dyn Nlp,
+        entry: &RestorationEntry<'_>,
+        out: &mut Iterate,
         callback: &mut dyn FnMut(&IterationRecord),
         iter_offset: usize,
-    ) -> Result<(), Outcome> {
-        if !self.options.restoration {
-            return Err(Outcome::RestorationNeeded);
-        }
-        if st.iter >= self.options.max_iter {
-            return Err(Outcome::MaxIterations);
-        }
-        let mu = st.mu;
-        let (n, m) = (self.layout.n, self.layout.m);
-        let theta_r: f64 = self.ws.c.iter().map(|v| v.abs()).sum();
-        let c_max = inf_norm(&self.ws.c);
-        let phi_r = barrier_objective(&self.layout, self.ws.f, &self.ws.it.x, &self.ws.it.s, mu);
-        self.ws
-            .filter
-            .add((1.0 - GAMMA_THETA) * theta_r, phi_r - GAMMA_PHI * theta_r);
-        // Starting point of the restoration problem.
-        {
-            let b = &mut self.resto_buf;
-            let it = &self.ws.it;
-            b.x_ref.copy_from_slice(&it.x);
-            for j in 0..n {
-                b.dr2[j] = (1.0f64).min(1.0 / it.x[j].abs()).powi(2);
-            }
-            b.x0[..n].copy_from_slice(&it.x);
-            b.zl0.fill(0.0);
-            b.zu0.fill(0.0);
-            for (k, &j) in self.layout.x_lower.iter().enumerate() {
-                b.zl0[j] = it.zl[k].min(RHO);
-            }
-            for (k, &j) in self.layout.x_upper.iter().enumerate() {
-                b.zu0[j] = it.zu[k].min(RHO);
-            }
-            for i in 0..m {
-                let c = self.ws.c[i];
-                let a = (mu - RHO * c) / (2.0 * RHO);
-                let nn = a + (a * a + mu * c / (2.0 * RHO)).sqrt();
-                let pp = c + nn;
-                b.x0[n + i] = pp;
-                b.x0[n + m + i] = nn;
-                b.zl0[n + i] = mu / pp;
-                b.zl0[n + m + i] = mu / nn;
-            }
-            b.y0.fill(0.0);
-        }
-        let mut inner_opts = self.options.clone();
+    ) -> (Result<(), Outcome>, usize) {
+        let (layout, mu) = (entry.layout, entry.mu);
+        let (n, m) = (layout.n, layout.m);
+        let theta_r = entry.theta;
+        self.starting_point(entry);
+        let mut inner_opts = entry.options.clone();
         inner_opts.restoration = false;
-        inner_opts.mu_init = mu.max(c_max);
-        inner_opts.max_iter = self.options.max_iter - st.iter;
+        inner_opts.preallocate_restoration = false;
+        inner_opts.mu_init = mu.max(inf_norm(entry.c));
+        inner_opts.max_iter = entry.iterations_left;
         inner_opts.warm_start_bound_push = 1e-12;
         inner_opts.warm_start_mult_bound_push = 1e-12;
-        if self.resto.is_none() {
-            match self.restoration_solver(nlp) {
-                Ok(s) => self.resto = Some(Box::new(s)),
-                Err(_) => return Err(Outcome::NumericalFailure),
+        if self.solver.is_none() {
+            match self.build(nlp, layout, entry.options) {
+                Ok(s) => self.solver = Some(Box::new(s)),
+                Err(_) => return (Err(Outcome::NumericalFailure), 0),
             }
         }
         let RestorationBuffers {
@@ -263,21 +297,19 @@ impl<K: KktSolver> IpmSolver<K> {
             zl0,
             zu0,
             g_orig,
-        } = &mut self.resto_buf;
+        } = &mut self.buf;
         let resto_nlp = RestorationNlp {
             orig: nlp,
-            layout: &self.layout,
+            layout,
             x_ref,
             dr2,
             zeta: mu.sqrt(),
         };
-        let Some(inner) = self.resto.as_mut() else {
-            return Err(Outcome::NumericalFailure);
+        let Some(inner) = self.solver.as_mut() else {
+            return (Err(Outcome::NumericalFailure), 0);
         };
-        if inner.set_options(inner_opts).is_err()
-            || inner.layout.refresh_bounds(&resto_nlp).is_err()
-        {
-            return Err(Outcome::NumericalFailure);
+        if inner.set_options(inner_opts).is_err() || inner.refresh_bounds(&resto_nlp).is_err() {
+            return (Err(Outcome::NumericalFailure), 0);
         }
         let warm = WarmStart {
             x: x0,
@@ -285,22 +317,21 @@ impl<K: KktSolver> IpmSolver<K> {
             z_lower: Some(zl0),
             z_upper: Some(zu0),
         };
-        let outer_layout = &self.layout;
-        let filter = &self.ws.filter;
+        let filter = entry.filter;
         let mut forward = |r: &IterationRecord| {
             let mut r = *r;
             r.restoration = true;
             callback(&r);
         };
-        let mut hook = |il: &Layout, iit: &Iterate, ig: &[f64]| -> bool {
-            let (theta, _) = original_theta(outer_layout, il, iit, ig, g_orig);
+        let mut hook = |_: &Layout, iit: &Iterate, ig: &[f64]| -> bool {
+            let (theta, _) = original_theta(layout, iit, ig, g_orig);
             if theta > KAPPA_RESTO * theta_r {
                 return false;
             }
             let Ok(f) = nlp.objective(&iit.x[..n]) else {
                 return false;
             };
-            let phi = barrier_objective(outer_layout, f, &iit.x[..n], &iit.s, mu);
+            let phi = barrier_objective(layout, f, &iit.x[..n], &iit.s, mu);
             phi.is_finite() && filter.acceptable(theta, phi)
         };
         let (outcome, used) = inner.run(
@@ -308,83 +339,59 @@ impl<K: KktSolver> IpmSolver<K> {
             Some(warm),
             &mut forward,
             Some(&mut hook),
-            iter_offset + st.iter,
+            iter_offset,
+            &mut NoRestoration,
         );
-        st.iter += used;
-        match outcome {
-            Outcome::Stopped => {}
+        let failed = match outcome {
+            Outcome::Stopped => None,
             Outcome::Converged => {
-                let (_, theta_inf) = original_theta(
-                    outer_layout,
-                    &inner.layout,
-                    &inner.ws.it,
-                    &inner.ws.g,
-                    g_orig,
-                );
-                if theta_inf > self.options.constr_viol_tol {
-                    return Err(Outcome::Infeasible);
-                }
+                let (_, theta_inf) =
+                    original_theta(layout, inner.iterate(), inner.constraint_values(), g_orig);
+                (theta_inf > entry.options.constr_viol_tol).then_some(Outcome::Infeasible)
             }
-            Outcome::MaxIterations => return Err(Outcome::MaxIterations),
-            Outcome::NumericalFailure => return Err(Outcome::NumericalFailure),
-            Outcome::Infeasible | Outcome::RestorationNeeded => return Err(Outcome::Infeasible),
+            Outcome::MaxIterations => Some(Outcome::MaxIterations),
+            Outcome::NumericalFailure => Some(Outcome::NumericalFailure),
+            Outcome::Infeasible | Outcome::RestorationNeeded => Some(Outcome::Infeasible),
+        };
+        if let Some(o) = failed {
+            return (Err(o), used);
         }
-        // Back to the original problem.
-        let inner_it = &inner.ws.it;
-        let it = &mut self.ws.it;
-        it.x.copy_from_slice(&inner_it.x[..n]);
-        it.s.copy_from_slice(&inner_it.s);
-        it.y.copy_from_slice(&inner_it.y);
-        let nl = it.zl.len();
-        let nu = it.zu.len();
-        it.zl.copy_from_slice(&inner_it.zl[..nl]);
-        it.zu.copy_from_slice(&inner_it.zu[..nu]);
-        it.vl.copy_from_slice(&inner_it.vl);
-        it.vu.copy_from_slice(&inner_it.vu);
-        let (z1, _) = it.bound_mult_l1();
-        let zmax = inf_norm(&it.zl)
-            .max(inf_norm(&it.zu))
-            .max(inf_norm(&it.vl))
-            .max(inf_norm(&it.vu));
+        // Back to the original problem: its part of the restoration iterate, the bound
+        // multipliers reset where they grew large, y = 0 on free rows.
+        let inner_it = inner.iterate();
+        out.x.copy_from_slice(&inner_it.x[..n]);
+        out.s.copy_from_slice(&inner_it.s);
+        out.y.copy_from_slice(&inner_it.y);
+        let (nl, nu) = (out.zl.len(), out.zu.len());
+        out.zl.copy_from_slice(&inner_it.zl[..nl]);
+        out.zu.copy_from_slice(&inner_it.zu[..nu]);
+        out.vl.copy_from_slice(&inner_it.vl);
+        out.vu.copy_from_slice(&inner_it.vu);
+        let (z1, _) = out.bound_mult_l1();
+        let zmax = inf_norm(&out.zl)
+            .max(inf_norm(&out.zu))
+            .max(inf_norm(&out.vl))
+            .max(inf_norm(&out.vu));
         if zmax > BOUND_MULT_RESET && z1 > 0.0 {
-            let v = self.options.bound_mult_init_val;
-            it.zl.fill(v);
-            it.zu.fill(v);
-            it.vl.fill(v);
-            it.vu.fill(v);
+            let v = entry.options.bound_mult_init_val;
+            out.zl.fill(v);
+            out.zu.fill(v);
+            out.vl.fill(v);
+            out.vu.fill(v);
         }
         for i in 0..m {
-            if self.layout.rows[i] == RowKind::Free {
-                it.y[i] = 0.0;
+            if layout.rows[i] == RowKind::Free {
+                out.y[i] = 0.0;
             }
         }
-        let ws = &mut self.ws;
-        let ok = (|| -> Result<(), EvalError> {
-            ws.f = nlp.objective(&ws.it.x)?;
-            nlp.gradient(&ws.it.x, &mut ws.grad)?;
-            nlp.constraints(&ws.it.x, &mut ws.g)?;
-            nlp.jacobian_values(&ws.it.x, &mut ws.jac)?;
-            Ok(())
-        })();
-        if ok.is_err() {
-            ws.evaluated = false;
-            return Err(Outcome::NumericalFailure);
-        }
-        Ok(())
+        (Ok(()), used)
     }
 }
 
 /// θ (ℓ1) and ‖c‖∞ of the original problem at the x part of a restoration iterate, using
 /// the restoration problem's constraint values `ig = g(x) − p + n` and its slacks.
-fn original_theta(
-    outer: &Layout,
-    inner: &Layout,
-    iit: &Iterate,
-    ig: &[f64],
-    g_orig: &mut [f64],
-) -> (f64, f64) {
+fn original_theta(outer: &Layout, iit: &Iterate, ig: &[f64], g_orig: &mut [f64]) -> (f64, f64) {
     let (n, m) = (outer.n, outer.m);
-    let _ = inner;
     let mut l1 = 0.0;
     let mut linf = 0.0f64;
     for i in 0..m {
