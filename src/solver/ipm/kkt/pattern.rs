@@ -177,18 +177,17 @@ impl KktPattern {
     /// `out = K v` for the symmetric matrix with these values (both triangles applied).
     pub fn mul_vec(&self, values: &[f64], v: &[f64], out: &mut [f64]) {
         out.fill(0.0);
+        let (rows, values) = (&self.row_idx[..], &values[..self.row_idx.len()]);
         for j in 0..self.dim {
+            // Rows ascend within a column and the diagonal, always present, comes last.
+            let (a, diag) = (self.col_ptr[j], self.col_ptr[j + 1] - 1);
             let vj = v[j];
             let mut acc = 0.0;
-            let range = self.col_ptr[j]..self.col_ptr[j + 1];
-            for (&i, &a) in self.row_idx[range.clone()].iter().zip(&values[range]) {
-                if i == j {
-                    acc += a * vj;
-                } else {
-                    out[i] += a * vj;
-                    acc += a * v[i];
-                }
+            for (&i, &x) in rows[a..diag].iter().zip(&values[a..diag]) {
+                out[i] += x * vj;
+                acc += x * v[i];
             }
+            acc += values[diag] * vj;
             out[j] += acc;
         }
     }

@@ -28,6 +28,11 @@ struct Factor {
     l_ptr: Vec<usize>,
     l_row: Vec<usize>,
     l_val: Vec<f64>,
+    /// L by rows as well (what the forward substitution reads): columns `row_col[q]` for
+    /// `row_ptr[k] ≤ q < row_ptr[k+1]`, ascending, values `row_val[q]`.
+    row_ptr: Vec<usize>,
+    row_col: Vec<usize>,
+    row_val: Vec<f64>,
     d: Vec<f64>,
     work: Vec<f64>,
 }
@@ -83,35 +88,43 @@ impl SparseLdl {
 }
 
 impl Factor {
-    /// Forward, diagonal and backward substitution in place (no refinement).
+    /// Forward, diagonal and backward substitution in place (no refinement). Both sweeps
+    /// are dot products (the forward one over the rows of L, the backward one over its
+    /// columns), each accumulated in the order of ascending index.
     fn backsolve(&mut self, v: &mut [f64]) {
         let n = self.d.len();
-        let y = &mut self.work;
+        let (fwd, d) = (&self.fwd[..n], &self.d[..n]);
+        let y = &mut self.work[..n];
+        for (yk, &o) in y.iter_mut().zip(fwd) {
+            *yk = v[o];
+        }
+        let (row_ptr, row_col) = (&self.row_ptr[..=n], &self.row_col[..]);
+        let row_val = &self.row_val[..row_col.len()];
         for k in 0..n {
-            y[k] = v[self.fwd[k]];
-        }
-        for j in 0..n {
-            let yj = y[j];
-            if yj != 0.0 {
-                let col = self.l_ptr[j]..self.l_ptr[j + 1];
-                for (&i, &l) in self.l_row[col.clone()].iter().zip(&self.l_val[col]) {
-                    y[i] -= l * yj;
-                }
+            let (a, b) = (row_ptr[k], row_ptr[k + 1]);
+            let (cols, vals) = (&row_col[a..b], &row_val[a..b]);
+            let mut acc = y[k];
+            for (&j, &l) in cols.iter().zip(vals) {
+                acc -= l * y[j];
             }
+            y[k] = acc;
         }
-        for (yj, dj) in y.iter_mut().zip(&self.d) {
+        for (yj, dj) in y.iter_mut().zip(d) {
             *yj /= dj;
         }
+        let (l_ptr, l_row) = (&self.l_ptr[..=n], &self.l_row[..]);
+        let l_val = &self.l_val[..l_row.len()];
         for j in (0..n).rev() {
-            let col = self.l_ptr[j]..self.l_ptr[j + 1];
+            let (a, b) = (l_ptr[j], l_ptr[j + 1]);
+            let (rows, vals) = (&l_row[a..b], &l_val[a..b]);
             let mut acc = y[j];
-            for (&i, &l) in self.l_row[col.clone()].iter().zip(&self.l_val[col]) {
+            for (&i, &l) in rows.iter().zip(vals) {
                 acc -= l * y[i];
             }
             y[j] = acc;
         }
-        for k in 0..n {
-            v[self.fwd[k]] = y[k];
+        for (yk, &o) in y.iter().zip(fwd) {
+            v[o] = *yk;
         }
     }
 }
@@ -238,6 +251,9 @@ impl KktSolver for SparseLdl {
                 l_ptr,
                 l_row,
                 l_val: vec![0.0; nnz_l],
+                row_ptr: r_ptr.clone(),
+                row_col: r_col.clone(),
+                row_val: vec![0.0; nnz_l],
                 d: vec![0.0; n],
                 work: vec![0.0; n],
             },
@@ -287,10 +303,11 @@ impl KktSolver for SparseLdl {
         let x = &mut self.x[..];
         let f = &mut self.f;
         let n = f.d.len();
-        let (l_ptr, l_row, l_val, d, fwd) = (
+        let (l_ptr, l_row, l_val, row_val, d, fwd) = (
             &f.l_ptr[..],
             &f.l_row[..],
             &mut f.l_val[..],
+            &mut f.row_val[..],
             &mut f.d[..],
             &f.fwd[..],
         );
@@ -315,6 +332,7 @@ impl KktSolver for SparseLdl {
                 }
                 let lkj = yj / d[j];
                 l_val[pos] = lkj;
+                row_val[q] = lkj;
                 dk -= lkj * yj;
             }
             d[k] = dk;
