@@ -9,10 +9,11 @@
 #[path = "kkt_common/hopper_kkt.rs"]
 mod hopper_kkt;
 
-use hopper::ocp::Scheme;
+use hopper::ocp::{HopperNlp, Scheme};
 use hopper::solver::Nlp;
 use hopper::solver::ipm::kkt::{
-    AutoKkt, BlockLdl, FaerLdlt, Inertia, KktError, KktPattern, KktSolver, SparseLdl,
+    AutoKkt, BlockLdl, FaerLdlt, Inertia, KktError, KktPattern, KktSolver, PivotingFallback,
+    SparseLdl,
 };
 use hopper::solver::ipm::{IpmOptions, IpmSolver};
 use hopper_kkt::{kkt_at_initial_point, task_names, task_nlp};
@@ -529,5 +530,81 @@ fn ipm_solver_passes_the_problems_stages_to_its_kkt_pattern() {
     assert_eq!(
         staged.kkt_pattern().stages().map(<[usize]>::len),
         Some(nlp.num_variables() + nlp.num_constraints())
+    );
+}
+
+#[test]
+fn pivoting_fallback_takes_block_ldl_only_where_sparse_ldl_breaks_down() {
+    // The matrix of `block_ldl_pivots_where_a_fixed_order_meets_a_zero_pivot`: SparseLdl
+    // meets a zero pivot, the fallback factors it with BlockLdl's inertia and solution.
+    let nlp = task_nlp("dynamics", Scheme::HermiteSimpson);
+    let kkt = kkt_at_initial_point(&nlp, 0.0, 1e-8);
+    let mut sparse = SparseLdl::new(&kkt.pattern).expect("analysis");
+    let mut block = BlockLdl::new(&kkt.pattern).expect("stage structure");
+    let mut fallback = PivotingFallback::new(&kkt.pattern).expect("analysis");
+    assert!(fallback.can_pivot());
+    assert!(sparse.factor(&kkt.values).expect("length").zero > 0);
+    let ib = block.factor(&kkt.values).expect("length");
+    let inertia = fallback.factor(&kkt.values).expect("length");
+    assert_eq!(inertia, ib);
+    assert_eq!(inertia.zero, 0);
+    assert!(fallback.pivoted());
+    assert_eq!(fallback.fallbacks(), 1);
+    let b: Vec<f64> = (0..kkt.pattern.dim()).map(|i| (i as f64).cos()).collect();
+    let (mut x, mut y) = (b.clone(), b.clone());
+    assert!(fallback.solve(&mut x).expect("factored") <= 1e-12);
+    block.solve(&mut y).expect("factored");
+    assert_eq!(x, y, "the fallback's solve is BlockLdl's");
+
+    // With δ_w the fixed order does not break down: SparseLdl's factor and solve, and the
+    // next factorization starts with SparseLdl again.
+    let kkt = kkt_at_initial_point(&nlp, 1e-4, 1e-8);
+    let is = sparse.factor(&kkt.values).expect("length");
+    assert_eq!(is.zero, 0);
+    assert_eq!(fallback.factor(&kkt.values).expect("length"), is);
+    assert!(!fallback.pivoted());
+    assert_eq!(fallback.fallbacks(), 1);
+    let (mut x, mut y) = (b.clone(), b);
+    let rf = fallback.solve(&mut x).expect("factored");
+    let rs = sparse.solve(&mut y).expect("factored");
+    assert_eq!((x, rf), (y, rs), "the fallback's solve is SparseLdl's");
+}
+
+#[test]
+fn pivoting_fallback_without_stages_is_sparse_ldl() {
+    let nlp = task_nlp("vertical-hop", Scheme::ImplicitEuler);
+    let kkt = kkt_at_initial_point(&nlp, 1e-4, 1e-8);
+    let plain = KktPattern::from_entries(
+        kkt.pattern.dim(),
+        &(0..kkt.pattern.dim())
+            .flat_map(|j| {
+                let (p, r) = (kkt.pattern.col_ptr(), kkt.pattern.row_idx());
+                (p[j]..p[j + 1]).map(move |s| (r[s], j))
+            })
+            .collect::<Vec<_>>(),
+        kkt.pattern.dual_rows().to_vec(),
+    )
+    .expect("valid")
+    .0;
+    let fallback = PivotingFallback::new(&plain).expect("analysis");
+    assert!(!fallback.can_pivot());
+}
+
+#[test]
+fn ipm_solver_with_the_fallback_solves_a_physical_task() {
+    // Forward-hop-physical: SparseLdl's breakdowns make the inertia correction add δ_c
+    // (1,176 iterations); with the fallback the matrix is perturbed only where BlockLdl
+    // also needs it, and the same optimum is reached in far fewer iterations.
+    let nlp = HopperNlp::new(hopper::ocp::tasks::builtin("forward-hop-physical").expect("task"))
+        .expect("valid");
+    let options = hopper::app::pipeline::default_native_options();
+    let mut solver: IpmSolver<PivotingFallback> = IpmSolver::new(&nlp, options).expect("valid");
+    let result = solver.solve(&nlp, None, None).expect("structure");
+    assert_eq!(result.status, hopper::solver::SolveStatus::Converged);
+    assert!(result.iterations <= 100, "{} iterations", result.iterations);
+    assert!(
+        (result.objective - 7326.710789).abs() < 1e-5,
+        "{}",
+        result.objective
     );
 }

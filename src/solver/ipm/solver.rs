@@ -17,9 +17,14 @@ use super::iteration::Outcome;
 
 /// The native primal-dual interior-point solver (IPOPT's algorithm, Wächter & Biegler
 /// 2006) for any [`Nlp`], generic over the KKT linear solver: `IpmSolver` (default
-/// [`SparseLdl`]) or `IpmSolver<FaerLdlt>` (faer's general sparse LDLᵀ).
+/// [`SparseLdl`]), `IpmSolver<FaerLdlt>` (faer's general sparse LDLᵀ), `IpmSolver<AutoKkt>`
+/// (the stage-structured [`BlockLdl`]) or `IpmSolver<PivotingFallback>` (`SparseLdl`, and
+/// `BlockLdl` on the matrices where it breaks down).
 ///
 /// [`FaerLdlt`]: super::kkt::FaerLdlt
+/// [`AutoKkt`]: super::kkt::AutoKkt
+/// [`BlockLdl`]: super::kkt::BlockLdl
+/// [`PivotingFallback`]: super::kkt::PivotingFallback
 ///
 /// Building it analyses the problem's structure and allocates all memory; each
 /// [`solve`](IpmSolver::solve) reuses it. Only entering the restoration phase for the

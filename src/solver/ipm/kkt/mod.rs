@@ -26,10 +26,13 @@
 //!   pivoting.
 //! - [`auto`]: [`AutoKkt`], [`BlockLdl`] when the pattern has a valid stage structure and
 //!   [`SparseLdl`] otherwise.
+//! - [`fallback`]: [`PivotingFallback`], [`SparseLdl`], and [`BlockLdl`] on the matrices
+//!   where `SparseLdl`'s fixed order meets a zero pivot.
 
 pub mod auto;
 pub mod block_ldl;
 pub mod faer_ldlt;
+pub mod fallback;
 pub mod pattern;
 mod refine;
 pub mod sparse_ldl;
@@ -37,6 +40,7 @@ pub mod sparse_ldl;
 pub use auto::AutoKkt;
 pub use block_ldl::BlockLdl;
 pub use faer_ldlt::{FactorizationKind, FaerLdlt};
+pub use fallback::PivotingFallback;
 pub use pattern::KktPattern;
 pub use refine::STATIC_DUAL_REGULARIZATION;
 pub use sparse_ldl::SparseLdl;

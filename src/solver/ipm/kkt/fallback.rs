@@ -1,0 +1,108 @@
+//! [`PivotingFallback`]: [`SparseLdl`], and where its fixed pivot order breaks down the
+//! pivoting [`BlockLdl`] on the same matrix.
+
+use super::{BlockLdl, Inertia, KktError, KktPattern, KktSolver, SparseLdl};
+
+/// A [`KktSolver`] that factors with [`SparseLdl`] and, on a matrix where that meets a zero
+/// pivot in its fixed order, factors the same matrix again with the Bunch–Kaufman pivoting
+/// of [`BlockLdl`] (when the pattern's stages allow it; otherwise it reports `SparseLdl`'s
+/// inertia). So the interior-point method perturbs a matrix (δ_c, δ_w) only where a
+/// pivoting factorization also finds it singular or of the wrong inertia, in the manner of
+/// IPOPT asking its linear solver for more pivoting before it perturbs. The next
+/// factorization starts with `SparseLdl` again.
+///
+/// Why it matters: on the Hermite–Simpson physical tasks `SparseLdl` breaks down on
+/// nonsingular matrices, and the δ_c that the inertia correction then adds keeps the steps
+/// from removing the constraint residual along the foot pins' nearly dependent rows (their
+/// singular values are ≈ h²/12, comparable to δ_c over the curvature); see the README's
+/// Performance section for the measurements.
+#[derive(Debug, Clone)]
+pub struct PivotingFallback {
+    sparse: SparseLdl,
+    block: Option<BlockLdl>,
+    /// Whether the last factorization is `BlockLdl`'s.
+    pivoted: bool,
+    /// Factorizations so far that fell back to `BlockLdl`.
+    fallbacks: usize,
+}
+
+impl PivotingFallback {
+    /// Factorizations so far that fell back to `BlockLdl`.
+    pub fn fallbacks(&self) -> usize {
+        self.fallbacks
+    }
+
+    /// Whether the pattern's stages allow the fallback (else this is `SparseLdl` alone).
+    pub fn can_pivot(&self) -> bool {
+        self.block.is_some()
+    }
+
+    /// Whether the last factorization is `BlockLdl`'s.
+    pub fn pivoted(&self) -> bool {
+        self.pivoted
+    }
+}
+
+impl KktSolver for PivotingFallback {
+    /// Both solvers' analyses; `BlockLdl` only where the pattern has valid stages.
+    ///
+    /// # Errors
+    /// [`SparseLdl`]'s analysis errors, [`KktError::OutOfMemory`] from either.
+    fn new(pattern: &KktPattern) -> Result<Self, KktError> {
+        let block = match BlockLdl::new(pattern) {
+            Ok(b) => Some(b),
+            Err(KktError::Analysis(_)) => None,
+            Err(e) => return Err(e),
+        };
+        Ok(Self {
+            sparse: SparseLdl::new(pattern)?,
+            block,
+            pivoted: false,
+            fallbacks: 0,
+        })
+    }
+
+    fn factor(&mut self, values: &[f64]) -> Result<Inertia, KktError> {
+        self.pivoted = false;
+        let inertia = self.sparse.factor(values)?;
+        if inertia.zero == 0 {
+            return Ok(inertia);
+        }
+        match self.block.as_mut() {
+            Some(block) => {
+                self.pivoted = true;
+                self.fallbacks += 1;
+                block.factor(values)
+            }
+            None => Ok(inertia),
+        }
+    }
+
+    fn solve(&mut self, rhs: &mut [f64]) -> Result<f64, KktError> {
+        match (&mut self.block, self.pivoted) {
+            (Some(block), true) => block.solve(rhs),
+            _ => self.sparse.solve(rhs),
+        }
+    }
+
+    fn refinement_steps(&self) -> usize {
+        match (&self.block, self.pivoted) {
+            (Some(block), true) => block.refinement_steps(),
+            _ => self.sparse.refinement_steps(),
+        }
+    }
+
+    fn set_dual_regularization(&mut self, delta: f64) {
+        self.sparse.set_dual_regularization(delta);
+        if let Some(block) = self.block.as_mut() {
+            block.set_dual_regularization(delta);
+        }
+    }
+
+    fn set_refinement_shift(&mut self, shift: &[f64]) -> Result<(), KktError> {
+        match (&mut self.block, self.pivoted) {
+            (Some(block), true) => block.set_refinement_shift(shift),
+            _ => self.sparse.set_refinement_shift(shift),
+        }
+    }
+}
