@@ -231,3 +231,47 @@ fn stretch_solves_the_same_motion_on_a_finer_grid() {
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// `--linear-solver` picks the native solver's KKT factorization: every choice solves the
+/// vertical hop to the same optimum, and it is refused with `--solver ipopt`.
+#[test]
+fn linear_solver_choices_reach_the_same_optimum() {
+    let dir = std::env::temp_dir().join(format!("hopper-test-linear-{}", std::process::id()));
+    let mut costs = Vec::new();
+    for choice in ["sparse-ldl", "pivoting-fallback", "block-ldl"] {
+        let out_dir = dir.join(choice);
+        let out = hopper(&[
+            "solve",
+            "vertical-hop",
+            "--linear-solver",
+            choice,
+            "-q",
+            "--out",
+            out_dir.to_str().unwrap(),
+        ]);
+        assert!(
+            out.status.success(),
+            "{choice}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let file = SolutionFile::read(&out_dir.join("vertical-hop").join("solution.json")).unwrap();
+        assert_eq!(file.solver.status, "converged", "{choice}");
+        costs.push(file.solver.cost.unwrap());
+    }
+    for c in &costs {
+        assert!((c - costs[0]).abs() <= 1e-8 * costs[0], "{costs:?}");
+    }
+    let out = hopper(&[
+        "solve",
+        "vertical-hop",
+        "--solver",
+        "ipopt",
+        "--linear-solver",
+        "block-ldl",
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(
+        String::from_utf8_lossy(&out.stderr).contains("--linear-solver is the native solver's")
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}

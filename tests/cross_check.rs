@@ -113,7 +113,7 @@ fn cross_check_task(task: Task) {
         task.options
     );
     let nlp = HopperNlp::new(task.clone()).expect("valid task");
-    let native = solve_task(&task, &Backend::Native(default_native_options()), None)
+    let native = solve_task(&task, &Backend::native(default_native_options()), None)
         .expect("native solve runs");
     let ipopt = solve_task(&task, &Backend::Ipopt(default_ipopt_options()), None)
         .expect("IPOPT solve runs");

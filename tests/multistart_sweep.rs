@@ -52,7 +52,7 @@ fn perturbed_guesses_are_deterministic_and_start_0_is_the_reference() {
 #[test]
 fn front_flip_multistart_keeps_the_lowest_minimum_and_counts_the_others() {
     let task = builtin("front-flip").unwrap();
-    let backend = Backend::Native(default_native_options());
+    let backend = Backend::native(default_native_options());
     let o = MultiStartOptions {
         starts: 16,
         seed: 0,

@@ -9,7 +9,7 @@ use hopper::solver::SolveStatus;
 use hopper::solver::ipm::IpmOptions;
 
 fn solve(task: &hopper::ocp::Task) -> SolveOutcome {
-    let backend = Backend::Native(IpmOptions::default());
+    let backend = Backend::native(IpmOptions::default());
     solve_task(task, &backend, None).expect("the task transcribes and the options are valid")
 }
 

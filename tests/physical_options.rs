@@ -22,7 +22,7 @@ const MULTIPLIER: f64 = 1e-6;
 
 fn backends() -> Vec<Backend> {
     #[allow(unused_mut)]
-    let mut b = vec![Backend::Native(default_native_options())];
+    let mut b = vec![Backend::native(default_native_options())];
     #[cfg(feature = "ipopt")]
     b.push(Backend::Ipopt(
         hopper::app::pipeline::default_ipopt_options(),
@@ -316,7 +316,7 @@ fn knee_actuation_has_no_ankle_in_flight() {
 /// `verify` fails a file that violates an option it claims, and names the option.
 #[test]
 fn verify_fails_a_file_that_breaks_a_claimed_option() {
-    let backend = Backend::Native(default_native_options());
+    let backend = Backend::native(default_native_options());
     let base = paper(&backend);
     let claims = [
         (

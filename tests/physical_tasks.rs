@@ -106,7 +106,7 @@ fn stretched_tasks_keep_their_leg_and_motion() {
 
 #[test]
 fn physical_back_flip_is_real_and_its_implicit_euler_twin_is_not() {
-    let backend = Backend::Native(default_native_options());
+    let backend = Backend::native(default_native_options());
     let task = builtin("back-flip-physical").expect("built in");
     let file = solved(&task, &backend);
     assert_real(&file);
@@ -129,7 +129,7 @@ fn physical_back_flip_is_real_and_its_implicit_euler_twin_is_not() {
 
 #[test]
 fn physical_hops_and_front_flip_are_real() {
-    let backend = Backend::Native(default_native_options());
+    let backend = Backend::native(default_native_options());
     for name in [
         "vertical-hop-physical",
         "forward-hop-physical",
@@ -145,7 +145,7 @@ fn physical_hops_and_front_flip_are_real() {
 #[test]
 fn ipopt_plans_of_all_four_are_real_and_agree_with_native() {
     let ipopt = Backend::Ipopt(hopper::app::pipeline::default_ipopt_options());
-    let native = Backend::Native(default_native_options());
+    let native = Backend::native(default_native_options());
     for name in PHYSICAL_TASKS {
         let task = builtin(name).expect("built in");
         let file = solved(&task, &ipopt);

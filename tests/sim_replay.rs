@@ -19,7 +19,7 @@ fn coords(x: &State) -> Vector4<f64> {
 
 fn solved(name: &str) -> SolutionFile {
     let task = tasks::builtin(name).unwrap();
-    let outcome = solve_task(&task, &Backend::Native(default_native_options()), None).unwrap();
+    let outcome = solve_task(&task, &Backend::native(default_native_options()), None).unwrap();
     assert_eq!(outcome.file.solver.status, "converged");
     outcome.file
 }

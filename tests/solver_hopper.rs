@@ -82,7 +82,7 @@ fn stretched_vertical_hop(
         .task()
         .expect("valid task");
     let outcome =
-        solve_task(&task, &Backend::Native(default_native_options()), None).expect("solve runs");
+        solve_task(&task, &Backend::native(default_native_options()), None).expect("solve runs");
     assert_eq!(outcome.result.status, SolveStatus::Converged, "×{factor}");
     assert!(
         outcome.result.iterations <= 30,

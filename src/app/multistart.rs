@@ -152,7 +152,7 @@ pub fn solve_multistart(
         Ok((record, outcome))
     };
     let results: Vec<Result<(StartRecord, SolveOutcome), SolveError>> =
-        if matches!(backend, Backend::Native(_)) {
+        if matches!(backend, Backend::Native(..)) {
             (0..starts).into_par_iter().map(run).collect()
         } else {
             (0..starts).map(run).collect()

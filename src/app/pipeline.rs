@@ -127,21 +127,42 @@ pub fn default_ipopt_options() -> crate::solver::ipopt::IpoptOptions {
     }
 }
 
+/// The KKT linear solver of the native interior-point method.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum LinearSolver {
+    /// [`SparseLdl`](crate::solver::ipm::kkt::SparseLdl): sparse LDLᵀ in a fixed AMD order,
+    /// no pivoting (the default; the fastest per iteration).
+    #[default]
+    SparseLdl,
+    /// [`PivotingFallback`](crate::solver::ipm::kkt::PivotingFallback): `SparseLdl`, and the
+    /// stage-wise Bunch–Kaufman pivoting of `BlockLdl` on the matrices where it breaks down.
+    PivotingFallback,
+    /// [`BlockLdl`](crate::solver::ipm::kkt::BlockLdl) on every matrix (through
+    /// [`AutoKkt`](crate::solver::ipm::kkt::AutoKkt): `SparseLdl` where the problem has no
+    /// stage structure).
+    BlockLdl,
+}
+
 /// Which NLP solver runs, with its options.
 #[derive(Debug, Clone)]
 pub enum Backend {
-    /// The native interior-point method (`native-ipm`).
-    Native(crate::solver::ipm::IpmOptions),
+    /// The native interior-point method (`native-ipm`) with its KKT linear solver.
+    Native(crate::solver::ipm::IpmOptions, LinearSolver),
     /// The system IPOPT library (`ipopt`, cargo feature `ipopt`).
     #[cfg(feature = "ipopt")]
     Ipopt(crate::solver::ipopt::IpoptOptions),
 }
 
 impl Backend {
+    /// The native interior-point method with `options` and the default linear solver.
+    pub fn native(options: crate::solver::ipm::IpmOptions) -> Self {
+        Backend::Native(options, LinearSolver::default())
+    }
+
     /// The name written in solution files (`solver.name`).
     pub fn name(&self) -> &'static str {
         match self {
-            Backend::Native(_) => "native-ipm",
+            Backend::Native(..) => "native-ipm",
             #[cfg(feature = "ipopt")]
             Backend::Ipopt(_) => "ipopt",
         }
@@ -278,6 +299,17 @@ pub fn solve_task(
     solve_task_from(task, backend, None, log)
 }
 
+/// One native solve of `nlp` from its initial point with the KKT solver `K`.
+fn solve_native<K: crate::solver::ipm::kkt::KktSolver>(
+    nlp: &crate::ocp::HopperNlp,
+    options: crate::solver::ipm::IpmOptions,
+    log: Option<&mut dyn FnMut(&crate::solver::ipm::IterationRecord)>,
+) -> Result<crate::solver::SolveResult, SolveError> {
+    let mut solver: crate::solver::ipm::IpmSolver<K> =
+        crate::solver::ipm::IpmSolver::new(nlp, options)?;
+    Ok(solver.solve(nlp, None, log)?)
+}
+
 /// [`solve_task`] from the initial guess `guess` instead of the reference (`None`: the
 /// reference).
 ///
@@ -305,7 +337,7 @@ pub fn solve_task_from(
     // 19,200). Scaled by scale², the regularization stays below them.
     let scale = nlp.cost_scale();
     let result = match backend {
-        Backend::Native(options) => {
+        Backend::Native(options, linear) => {
             let options = crate::solver::ipm::IpmOptions {
                 dual_inf_tol: options.dual_inf_tol * scale,
                 compl_inf_tol: options.compl_inf_tol * scale,
@@ -313,9 +345,14 @@ pub fn solve_task_from(
                     * scale.min(1.0).powi(2),
                 ..options.clone()
             };
-            let mut solver: crate::solver::ipm::IpmSolver =
-                crate::solver::ipm::IpmSolver::new(&nlp, options)?;
-            solver.solve(&nlp, None, log)?
+            use crate::solver::ipm::kkt::{AutoKkt, PivotingFallback, SparseLdl};
+            match linear {
+                LinearSolver::SparseLdl => solve_native::<SparseLdl>(&nlp, options, log)?,
+                LinearSolver::PivotingFallback => {
+                    solve_native::<PivotingFallback>(&nlp, options, log)?
+                }
+                LinearSolver::BlockLdl => solve_native::<AutoKkt>(&nlp, options, log)?,
+            }
         }
         #[cfg(feature = "ipopt")]
         Backend::Ipopt(options) => {

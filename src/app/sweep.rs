@@ -442,7 +442,7 @@ pub fn run(
             Ok((record, outcome.file))
         };
         let results: Vec<Result<(PointRecord, SolutionFile), SweepError>> =
-            if matches!(backend, Backend::Native(_)) {
+            if matches!(backend, Backend::Native(..)) {
                 points.par_iter().map(|&p| solve_point(p)).collect()
             } else {
                 points.iter().map(|&p| solve_point(p)).collect()

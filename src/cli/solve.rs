@@ -5,7 +5,7 @@ use std::process::ExitCode;
 
 use anyhow::{Context, bail};
 use clap::{Args, ValueEnum};
-use hopper::app::pipeline::{Backend, SolveOutcome, solve_task};
+use hopper::app::pipeline::{Backend, LinearSolver, SolveOutcome, solve_task};
 use hopper::io::csv::write_trajectory_csv;
 use hopper::ocp::Task;
 use hopper::ocp::tasks::BUILTIN_TASKS;
@@ -26,8 +26,33 @@ pub enum SolverChoice {
 pub enum MuChoice {
     /// Fiacco–McCormick monotone decrease (default).
     Monotone,
-    /// Adaptive (Mehrotra probing in the native solver, IPOPT's own otherwise).
+    /// IPOPT's adaptive strategy (only with `--solver ipopt`).
     Adaptive,
+}
+
+/// The native solver's KKT linear solver.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum LinearSolverChoice {
+    /// Sparse LDLᵀ in a fixed fill-reducing order, no pivoting (default; fastest per
+    /// iteration).
+    SparseLdl,
+    /// Sparse LDLᵀ, and a stage-wise factorization with Bunch–Kaufman pivoting on the
+    /// matrices where the fixed order breaks down (on the Hermite–Simpson physical tasks it
+    /// avoids perturbing matrices that are not singular: forward-hop-physical then takes 44
+    /// iterations instead of 1,176, the other three take more).
+    PivotingFallback,
+    /// The stage-wise factorization with Bunch–Kaufman pivoting on every matrix.
+    BlockLdl,
+}
+
+impl From<LinearSolverChoice> for LinearSolver {
+    fn from(c: LinearSolverChoice) -> Self {
+        match c {
+            LinearSolverChoice::SparseLdl => LinearSolver::SparseLdl,
+            LinearSolverChoice::PivotingFallback => LinearSolver::PivotingFallback,
+            LinearSolverChoice::BlockLdl => LinearSolver::BlockLdl,
+        }
+    }
 }
 
 /// Solve one built-in task, or all of them, by trajectory optimization.
@@ -82,6 +107,10 @@ pub struct SolveArgs {
     /// Barrier-parameter update rule.
     #[arg(long, value_enum, default_value_t = MuChoice::Monotone)]
     pub mu_strategy: MuChoice,
+    /// KKT linear solver of the native solver (with `--solver ipopt` use `--ipopt-option
+    /// linear_solver=NAME`).
+    #[arg(long, value_enum)]
+    pub linear_solver: Option<LinearSolverChoice>,
     /// Extra IPOPT option NAME=VALUE (repeatable; integers, numbers or strings), e.g.
     /// `--ipopt-option linear_solver=mumps`. Only with `--solver ipopt`.
     #[arg(long = "ipopt-option", value_name = "NAME=VALUE")]
@@ -130,9 +159,20 @@ impl SolveArgs {
                     ..IpmOptions::default()
                 };
                 options.validate()?;
-                Ok(Backend::Native(options))
+                let linear = self
+                    .linear_solver
+                    .map(LinearSolver::from)
+                    .unwrap_or_default();
+                Ok(Backend::Native(options, linear))
             }
-            SolverChoice::Ipopt => ipopt_backend(self),
+            SolverChoice::Ipopt => {
+                if self.linear_solver.is_some() {
+                    bail!(
+                        "--linear-solver is the native solver's; with --solver ipopt use --ipopt-option linear_solver=NAME"
+                    );
+                }
+                ipopt_backend(self)
+            }
         }
     }
 }
@@ -294,7 +334,7 @@ fn solve_one(task: &Task, backend: &Backend, quiet: bool) -> anyhow::Result<Solv
             backend.name()
         );
     }
-    let outcome = if quiet || !matches!(backend, Backend::Native(_)) {
+    let outcome = if quiet || !matches!(backend, Backend::Native(..)) {
         solve_task(task, backend, None)
     } else {
         println!("{}", IterationRecord::HEADER);

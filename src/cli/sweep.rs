@@ -52,7 +52,7 @@ pub struct SweepArgs {
 
 fn backend(args: &SweepArgs) -> anyhow::Result<Backend> {
     match args.solver {
-        SolverChoice::Native => Ok(Backend::Native(hopper::solver::ipm::IpmOptions {
+        SolverChoice::Native => Ok(Backend::native(hopper::solver::ipm::IpmOptions {
             max_iter: args.max_iter,
             ..default_native_options()
         })),

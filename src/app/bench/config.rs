@@ -36,7 +36,7 @@ impl Solver {
         match self {
             Solver::Native => {
                 let defaults = crate::app::pipeline::default_native_options();
-                Backend::Native(crate::solver::ipm::IpmOptions {
+                Backend::native(crate::solver::ipm::IpmOptions {
                     max_iter: max_iter.unwrap_or(defaults.max_iter),
                     ..defaults
                 })
