@@ -320,34 +320,15 @@ impl<K: KktSolver> Iteration<K> {
                 }
             }
             st.iter += 1;
-            // Search direction with inertia correction.
-            let delta_w = match self.direction(&mut st) {
-                Some(d) => d,
-                None => {
-                    match self.restore(nlp, &mut st, callback, iter_offset, phase) {
-                        Ok(()) => {}
-                        Err(o) => return (o, st.iter),
-                    }
-                    rec.step_kind = StepKind::Restoration;
-                    rec.d_norm = 0.0;
-                    rec.regularization = None;
-                    rec.constraint_regularization = None;
-                    rec.factorizations = 0;
-                    rec.refinements = 0;
-                    rec.alpha_du = 1.0;
-                    rec.alpha_pr = 1.0;
-                    rec.ls = 0;
-                    if let Some(h) = hook.as_mut() {
-                        if h(&self.layout, &self.ws.it, &self.ws.g) {
-                            return (Outcome::Stopped, st.iter);
-                        }
-                    }
-                    continue;
-                }
+            // Search direction with inertia correction, then the line search; the
+            // restoration phase where either fails.
+            let delta_w = self.direction(&mut st);
+            let step = match delta_w {
+                Some(_) => self.line_search(nlp, &st),
+                None => None,
             };
-            // Line search.
-            match self.line_search(nlp, &st) {
-                Some(ls) => {
+            match (step, delta_w) {
+                (Some(ls), Some(delta_w)) => {
                     rec.d_norm = self.ws.dir.primal_inf_norm();
                     rec.regularization = if delta_w > 0.0 { Some(delta_w) } else { None };
                     rec.constraint_regularization =
@@ -366,10 +347,9 @@ impl<K: KktSolver> Iteration<K> {
                         return (Outcome::NumericalFailure, st.iter);
                     }
                 }
-                None => {
-                    match self.restore(nlp, &mut st, callback, iter_offset, phase) {
-                        Ok(()) => {}
-                        Err(o) => return (o, st.iter),
+                _ => {
+                    if let Err(o) = self.restore(nlp, &mut st, callback, iter_offset, phase) {
+                        return (o, st.iter);
                     }
                     rec.step_kind = StepKind::Restoration;
                     rec.d_norm = 0.0;
