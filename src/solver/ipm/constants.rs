@@ -36,3 +36,6 @@ pub(crate) const KAPPA_C: f64 = 0.25;
 pub(crate) const MAX_RESIDUAL_RATIO: f64 = 1e-6;
 /// Components of a step below this relative size make it a "tiny step".
 pub(crate) const TINY_STEP: f64 = 10.0 * f64::EPSILON;
+/// IPOPT's `obj_max_inc`: a trial point whose barrier objective rises by more than this
+/// many orders of magnitude is rejected.
+pub(crate) const OBJ_MAX_INC: f64 = 5.0;

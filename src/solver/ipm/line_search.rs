@@ -231,7 +231,8 @@ struct Acceptance {
 
 impl Acceptance {
     /// `Some(true)` for an f-type acceptance (switching condition and Armijo), `Some(false)`
-    /// for an h-type one (sufficient decrease of θ or φ), `None` for a rejection.
+    /// for an h-type one (sufficient decrease of θ or φ, with φ not rising by more than
+    /// [`OBJ_MAX_INC`] orders of magnitude), `None` for a rejection.
     fn accepts(&self, filter: &Filter, alpha: f64, theta_t: f64, phi_t: f64) -> Option<bool> {
         if !(theta_t.is_finite() && phi_t.is_finite()) || theta_t > self.theta_max {
             return None;
@@ -245,12 +246,29 @@ impl Acceptance {
             let armijo = phi_t <= self.phi + ETA_PHI * alpha * self.grad_phi_d;
             return if armijo { Some(true) } else { None };
         }
+        if self.objective_jumps(phi_t) {
+            return None;
+        }
         if theta_t <= (1.0 - GAMMA_THETA) * self.theta || phi_t <= self.phi - GAMMA_PHI * self.theta
         {
             Some(false)
         } else {
             None
         }
+    }
+
+    /// IPOPT's `obj_max_inc` (`FilterLSAcceptor::IsAcceptableToCurrentIterate`): φ rising by
+    /// more than [`OBJ_MAX_INC`] orders of magnitude above max(1, log10 |φ|).
+    fn objective_jumps(&self, phi_t: f64) -> bool {
+        if phi_t <= self.phi {
+            return false;
+        }
+        let base = if self.phi.abs() > 10.0 {
+            self.phi.abs().log10()
+        } else {
+            1.0
+        };
+        (phi_t - self.phi).log10() > OBJ_MAX_INC + base
     }
 }
 
@@ -331,4 +349,34 @@ fn is_tiny(d: &[f64], x: &[f64]) -> bool {
     d.iter()
         .zip(x)
         .all(|(d, x)| d.abs() <= TINY_STEP * (1.0 + x.abs()))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn at(theta: f64, phi: f64) -> Acceptance {
+        Acceptance {
+            theta,
+            phi,
+            grad_phi_d: 1.0,
+            theta_max: 1e10,
+            theta_min: 1e-10,
+        }
+    }
+
+    #[test]
+    fn a_jump_of_the_barrier_objective_is_rejected_even_where_theta_falls() {
+        let filter = Filter::with_capacity(4);
+        // φ = 100 (log10 = 2): a rise of up to 10^(5 + 2) is admissible, 10^7.3 is not.
+        let test = at(1.0, 100.0);
+        assert_eq!(test.accepts(&filter, 1.0, 0.5, 100.0 + 1e7), Some(false));
+        assert_eq!(test.accepts(&filter, 1.0, 0.5, 100.0 + 2e7), None);
+        // |φ| ≤ 10: the base is 1, so a rise of 10^6 is the limit.
+        let test = at(1.0, -3.0);
+        assert_eq!(test.accepts(&filter, 1.0, 0.5, -3.0 + 0.9e6), Some(false));
+        assert_eq!(test.accepts(&filter, 1.0, 0.5, -3.0 + 1.1e6), None);
+        // A falling φ is never a jump.
+        assert_eq!(test.accepts(&filter, 1.0, 2.0, -1e9), Some(false));
+    }
 }
