@@ -42,8 +42,8 @@ pub struct WarmStart<'a> {
     pub z_upper: Option<&'a [f64]>,
 }
 
-/// A stop test asked after every accepted step with the layout, the iterate and g(x).
-pub(crate) type StopHook<'a> = dyn FnMut(&Layout, &Iterate, &[f64]) -> bool + 'a;
+/// A stop test asked after every accepted step with the iterate and g(x).
+pub(crate) type StopHook<'a> = dyn FnMut(&Iterate, &[f64]) -> bool + 'a;
 
 /// How the core iteration ended (the restoration phase needs more than [`SolveStatus`]).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -363,7 +363,7 @@ impl<K: KktSolver> Iteration<K> {
                 }
             }
             if let Some(h) = hook.as_mut() {
-                if h(&self.layout, &self.ws.it, &self.ws.g) {
+                if h(&self.ws.it, &self.ws.g) {
                     return (Outcome::Stopped, st.iter);
                 }
             }

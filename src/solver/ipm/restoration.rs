@@ -323,7 +323,7 @@ impl<K: KktSolver> RestorationPhase for Restoration<K> {
             r.restoration = true;
             callback(&r);
         };
-        let mut hook = |_: &Layout, iit: &Iterate, ig: &[f64]| -> bool {
+        let mut hook = |iit: &Iterate, ig: &[f64]| -> bool {
             let (theta, _) = original_theta(layout, iit, ig, g_orig);
             if theta > KAPPA_RESTO * theta_r {
                 return false;
