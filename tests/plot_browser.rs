@@ -57,6 +57,10 @@ fn dump(browser: &Path, page: &Path, t: f64, work: &Path) -> (String, Vec<String
 
 /// Loads `page<query>` headless with `extra` flags and returns (dumped DOM, console lines
 /// from stderr). Output goes to files in `work` (a pipe would fill up and stall the browser).
+/// One browser at a time: several headless Chromiums at once on a 2-core machine starve
+/// each other of frames, and a virtual-time budget can then run out before the first one.
+static ONE_BROWSER: std::sync::Mutex<()> = std::sync::Mutex::new(());
+
 fn dump_url(
     browser: &Path,
     page: &Path,
@@ -64,6 +68,7 @@ fn dump_url(
     extra: &[&str],
     work: &Path,
 ) -> (String, Vec<String>) {
+    let _one = ONE_BROWSER.lock().unwrap_or_else(|e| e.into_inner());
     let _ = std::fs::remove_dir_all(work);
     std::fs::create_dir_all(work).unwrap();
     let (out_path, err_path) = (work.join("dom.html"), work.join("stderr.txt"));
@@ -221,18 +226,29 @@ fn player_page_plays_on_its_own() {
     let sol = vertical_hop();
     let dir = out_dir("browser_autoplay");
     let page = write_animation_html(&sol, &dir.join("animation.html")).unwrap();
-    // Without ?t the page starts playing; give it a second of virtual time.
-    let budget = ["--virtual-time-budget=1000"];
-    let (dom, console) = dump_url(&browser, &page, "", &budget, &dir.join("chromium"));
-    assert!(console.is_empty(), "console output: {console:#?}");
-    assert!(dom.contains("class=\"hp-play\">Pause<"), "not playing");
-    let knot: usize = dom
-        .split("data-knot=\"")
-        .nth(1)
-        .and_then(|r| r.split('"').next())
-        .and_then(|v| v.parse().ok())
-        .expect("no data-knot");
-    assert!(knot > 0, "playback did not advance");
+    // Without ?t the page starts playing; give it a second of virtual time, and more if
+    // the browser produced no frame within it (a loaded machine).
+    let (mut dom, mut knot) = (String::new(), 0usize);
+    for budget in [1000, 1500, 2500] {
+        let arg = format!("--virtual-time-budget={budget}");
+        let (page_dom, console) = dump_url(&browser, &page, "", &[&arg], &dir.join("chromium"));
+        assert!(console.is_empty(), "console output: {console:#?}");
+        assert!(page_dom.contains("class=\"hp-play\">Pause<"), "not playing");
+        knot = page_dom
+            .split("data-knot=\"")
+            .nth(1)
+            .and_then(|r| r.split('"').next())
+            .and_then(|v| v.parse().ok())
+            .expect("no data-knot");
+        dom = page_dom;
+        if knot > 0 {
+            break;
+        }
+    }
+    assert!(
+        knot > 0,
+        "playback did not advance within 1, 1.5 or 2.5 s of virtual time"
+    );
     let (l1, _, _) = drawn_leg(&dom, 0);
     let [foot, knee, ..] = leg(&sol, knot);
     assert!(
