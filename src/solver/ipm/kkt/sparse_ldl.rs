@@ -28,10 +28,11 @@ struct Factor {
     l_ptr: Vec<usize>,
     l_row: Vec<usize>,
     l_val: Vec<f64>,
-    /// L by rows as well (what the forward substitution reads): columns `row_col[q]` for
-    /// `row_ptr[k] ≤ q < row_ptr[k+1]`, ascending, values `row_val[q]`.
-    row_ptr: Vec<usize>,
-    row_col: Vec<usize>,
+    /// Pattern of every row of L (strictly lower, ascending): columns `r_col[q]` for
+    /// `r_ptr[k] ≤ q < r_ptr[k+1]`, with values `row_val[q]` (L by rows as well, what the
+    /// forward substitution reads).
+    r_ptr: Vec<usize>,
+    r_col: Vec<usize>,
     row_val: Vec<f64>,
     d: Vec<f64>,
     work: Vec<f64>,
@@ -51,10 +52,7 @@ pub struct SparseLdl {
     a_diag: Vec<usize>,
     /// Static regularization of every permuted column.
     reg: Vec<f64>,
-    /// Pattern of every row of L (strictly lower, ascending): columns `r_col[q]` for
-    /// `r_ptr[k] ≤ q < r_ptr[k+1]`, and the slot of L_kj in `l_val`.
-    r_ptr: Vec<usize>,
-    r_col: Vec<usize>,
+    /// The slot in `l_val` of every entry of L's row pattern (`Factor::r_col`).
     r_pos: Vec<usize>,
     x: Vec<f64>,
     values: Vec<f64>,
@@ -76,8 +74,8 @@ impl SparseLdl {
     /// columns of its pattern, each as long as that column is above the row).
     pub fn update_count(&self) -> usize {
         (0..self.f.d.len())
-            .flat_map(|k| self.r_ptr[k]..self.r_ptr[k + 1])
-            .map(|q| self.r_pos[q] - self.f.l_ptr[self.r_col[q]] + 1)
+            .flat_map(|k| self.f.r_ptr[k]..self.f.r_ptr[k + 1])
+            .map(|q| self.r_pos[q] - self.f.l_ptr[self.f.r_col[q]] + 1)
             .sum()
     }
 
@@ -98,16 +96,10 @@ impl Factor {
         for (yk, &o) in y.iter_mut().zip(fwd) {
             *yk = v[o];
         }
-        let (row_ptr, row_col) = (&self.row_ptr[..=n], &self.row_col[..]);
-        let row_val = &self.row_val[..row_col.len()];
+        let (r_ptr, r_col) = (&self.r_ptr[..=n], &self.r_col[..]);
+        let row_val = &self.row_val[..r_col.len()];
         for k in 0..n {
-            let (a, b) = (row_ptr[k], row_ptr[k + 1]);
-            let (cols, vals) = (&row_col[a..b], &row_val[a..b]);
-            let mut acc = y[k];
-            for (&j, &l) in cols.iter().zip(vals) {
-                acc -= l * y[j];
-            }
-            y[k] = acc;
+            subtract_dot(y, k, r_ptr[k]..r_ptr[k + 1], r_col, row_val);
         }
         for (yj, dj) in y.iter_mut().zip(d) {
             *yj /= dj;
@@ -115,18 +107,29 @@ impl Factor {
         let (l_ptr, l_row) = (&self.l_ptr[..=n], &self.l_row[..]);
         let l_val = &self.l_val[..l_row.len()];
         for j in (0..n).rev() {
-            let (a, b) = (l_ptr[j], l_ptr[j + 1]);
-            let (rows, vals) = (&l_row[a..b], &l_val[a..b]);
-            let mut acc = y[j];
-            for (&i, &l) in rows.iter().zip(vals) {
-                acc -= l * y[i];
-            }
-            y[j] = acc;
+            subtract_dot(y, j, l_ptr[j]..l_ptr[j + 1], l_row, l_val);
         }
         for (yk, &o) in y.iter().zip(fwd) {
             v[o] = *yk;
         }
     }
+}
+
+/// `y[k] −= Σ vals[q] y[idx[q]]` over the entries `range`, accumulated in their order.
+#[inline]
+fn subtract_dot(
+    y: &mut [f64],
+    k: usize,
+    range: std::ops::Range<usize>,
+    idx: &[usize],
+    vals: &[f64],
+) {
+    let (idx, vals) = (&idx[range.clone()], &vals[range]);
+    let mut acc = y[k];
+    for (&j, &l) in idx.iter().zip(vals) {
+        acc -= l * y[j];
+    }
+    y[k] = acc;
 }
 
 impl KktSolver for SparseLdl {
@@ -251,8 +254,8 @@ impl KktSolver for SparseLdl {
                 l_ptr,
                 l_row,
                 l_val: vec![0.0; nnz_l],
-                row_ptr: r_ptr.clone(),
-                row_col: r_col.clone(),
+                r_ptr,
+                r_col,
                 row_val: vec![0.0; nnz_l],
                 d: vec![0.0; n],
                 work: vec![0.0; n],
@@ -262,8 +265,6 @@ impl KktSolver for SparseLdl {
             a_src,
             a_diag,
             reg,
-            r_ptr,
-            r_col,
             r_pos,
             x: vec![0.0; n],
             values: vec![0.0; pattern.nnz()],
@@ -293,16 +294,12 @@ impl KktSolver for SparseLdl {
             &self.a_src[..],
             &self.a_diag[..],
         );
-        let (r_ptr, r_col, r_pos, reg) = (
-            &self.r_ptr[..],
-            &self.r_col[..],
-            &self.r_pos[..],
-            &self.reg[..],
-        );
+        let (r_pos, reg) = (&self.r_pos[..], &self.reg[..]);
         let row_max = &self.row_max[..];
         let x = &mut self.x[..];
         let f = &mut self.f;
         let n = f.d.len();
+        let (r_ptr, r_col) = (&f.r_ptr[..], &f.r_col[..]);
         let (l_ptr, l_row, l_val, row_val, d, fwd) = (
             &f.l_ptr[..],
             &f.l_row[..],
