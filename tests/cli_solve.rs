@@ -275,3 +275,33 @@ fn linear_solver_choices_reach_the_same_optimum() {
     );
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// `--mu-strategy adaptive` is the native solver's too (IPOPT's adaptive barrier update):
+/// the vertical hop reaches the same optimum as with the monotone rule.
+#[test]
+fn adaptive_barrier_update_from_the_cli() {
+    let dir = std::env::temp_dir().join(format!("hopper-test-mu-{}", std::process::id()));
+    let mut costs = Vec::new();
+    for strategy in ["monotone", "adaptive"] {
+        let out_dir = dir.join(strategy);
+        let out = hopper(&[
+            "solve",
+            "vertical-hop",
+            "--mu-strategy",
+            strategy,
+            "-q",
+            "--out",
+            out_dir.to_str().unwrap(),
+        ]);
+        assert!(
+            out.status.success(),
+            "{strategy}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let file = SolutionFile::read(&out_dir.join("vertical-hop").join("solution.json")).unwrap();
+        assert_eq!(file.solver.status, "converged", "{strategy}");
+        costs.push(file.solver.cost.unwrap());
+    }
+    assert!((costs[1] - costs[0]).abs() <= 1e-8 * costs[0], "{costs:?}");
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -12,7 +12,7 @@ use std::sync::atomic::{AtomicUsize, Ordering::Relaxed};
 use hopper::app::pipeline::default_native_options;
 use hopper::ocp::{HopperNlp, tasks};
 use hopper::solver::SolveStatus;
-use hopper::solver::ipm::{IpmOptions, IpmSolver, IterationRecord};
+use hopper::solver::ipm::{IpmOptions, IpmSolver, IterationRecord, MuStrategy};
 
 /// `System` with a counter of allocation calls (reallocations included).
 struct Counting {
@@ -52,11 +52,16 @@ static ALLOCATOR: Counting = Counting {
 
 /// Allocation calls seen at every iteration record of one solve of `name`, the solve's
 /// status and whether it entered the restoration phase.
-fn watched(name: &str, preallocate_restoration: bool) -> (Vec<usize>, SolveStatus, bool) {
+fn watched(
+    name: &str,
+    preallocate_restoration: bool,
+    mu_strategy: MuStrategy,
+) -> (Vec<usize>, SolveStatus, bool) {
     let task = tasks::builtin(name).expect("a built-in task");
     let nlp = HopperNlp::new(task).expect("a valid task");
     let options = IpmOptions {
         preallocate_restoration,
+        mu_strategy,
         ..default_native_options()
     };
     let mut solver: IpmSolver = IpmSolver::new(&nlp, options).expect("a valid problem");
@@ -83,7 +88,7 @@ fn grown(marks: &[usize]) -> usize {
 fn no_heap_allocation_from_the_second_iteration_on() {
     let mut restored_somewhere = false;
     for name in tasks::BUILTIN_TASKS.iter().chain(&tasks::PHYSICAL_TASKS) {
-        let (marks, status, restored) = watched(name, true);
+        let (marks, status, restored) = watched(name, true, MuStrategy::Monotone);
         assert_eq!(status, SolveStatus::Converged, "{name}");
         assert!(marks.len() > 3, "{name}: {} records", marks.len());
         assert_eq!(
@@ -96,10 +101,15 @@ fn no_heap_allocation_from_the_second_iteration_on() {
     // By default the restoration solver is built on demand; a solve that never needs it
     // allocates nothing after its second iteration either.
     for name in tasks::BUILTIN_TASKS {
-        let (marks, _, restored) = watched(name, false);
+        let (marks, _, restored) = watched(name, false, MuStrategy::Monotone);
         assert!(!restored, "{name}");
         assert_eq!(grown(&marks), 0, "{name}, restoration solver on demand");
     }
     // The check covers the restoration phase: some task enters it.
     assert!(restored_somewhere);
+    // The adaptive barrier update's second solve and quality-function search use the
+    // workspace too.
+    let (marks, status, _) = watched("back-flip-physical", true, MuStrategy::Adaptive);
+    assert_eq!(status, SolveStatus::Converged);
+    assert_eq!(grown(&marks), 0, "back-flip-physical, adaptive μ");
 }

@@ -2,7 +2,9 @@
 // Dense index loops over tiny vectors read like the formulas they check.
 #![allow(clippy::needless_range_loop)]
 
-use hopper::solver::ipm::{IpmError, IpmOptions, IpmSolver, IterationRecord, WarmStart};
+use hopper::solver::ipm::{
+    IpmError, IpmOptions, IpmSolver, IterationRecord, MuStrategy, WarmStart,
+};
 use hopper::solver::{EvalError, Nlp, SolveResult, SolveStatus, SparsityPattern};
 use nalgebra::{DMatrix, DVector};
 use std::borrow::Cow;
@@ -304,6 +306,47 @@ fn hs071_reaches_the_known_optimum() {
         let res = g[j] + jv[j] * r.y[0] + jv[4 + j] * r.y[1] - r.z_lower[j] + r.z_upper[j];
         assert!(res.abs() <= 1e-6, "dual residual {res}");
     }
+}
+
+/// IPOPT's adaptive barrier update reaches the same optimum, with μ chosen by the
+/// quality function: not the monotone rule's sequence, and not monotone itself.
+#[test]
+fn hs071_with_the_adaptive_barrier_update() {
+    let p = hs071();
+    let adaptive = IpmOptions {
+        mu_strategy: MuStrategy::Adaptive,
+        ..IpmOptions::default()
+    };
+    let (r, log) = solve_logged(&p, adaptive);
+    assert_eq!(r.status, SolveStatus::Converged);
+    assert!(
+        (r.objective - 17.014_017_3).abs() < 1e-6,
+        "f = {}",
+        r.objective
+    );
+    assert!(r.iterations < 30, "{} iterations", r.iterations);
+    let (_, monotone) = solve_logged(&p, IpmOptions::default());
+    let mus = |log: &[IterationRecord]| log.iter().map(|r| r.mu).collect::<Vec<_>>();
+    let (a, m) = (mus(&log), mus(&monotone));
+    assert_ne!(a, m, "adaptive μ {a:?}");
+    assert!(m.windows(2).all(|w| w[1] <= w[0]), "monotone μ {m:?}");
+    // The oracle's μ = σ · (average complementarity) is not tied to a decreasing sequence.
+    assert!(a.windows(2).any(|w| w[1] > w[0]), "adaptive μ {a:?}");
+}
+
+/// Without bounds there is no complementarity: the adaptive update keeps μ at its minimum,
+/// and the QP still takes one Newton step.
+#[test]
+fn adaptive_barrier_update_without_bounds() {
+    let (p, _) = equality_qp(7, vec![0.5; 6]);
+    let options = IpmOptions {
+        mu_strategy: MuStrategy::Adaptive,
+        ..IpmOptions::default()
+    };
+    let (r, log) = solve_logged(&p, options);
+    assert_eq!(r.status, SolveStatus::Converged);
+    assert_eq!(r.iterations, 1);
+    assert!(log[1].mu <= 1e-11, "μ = {}", log[1].mu);
 }
 
 #[test]

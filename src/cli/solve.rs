@@ -26,7 +26,8 @@ pub enum SolverChoice {
 pub enum MuChoice {
     /// Fiacco–McCormick monotone decrease (default).
     Monotone,
-    /// IPOPT's adaptive strategy (only with `--solver ipopt`).
+    /// IPOPT's adaptive strategy: μ chosen every iteration by the quality function while
+    /// the iterates make progress, the monotone rule otherwise (both solvers).
     Adaptive,
 }
 
@@ -146,9 +147,7 @@ impl SolveArgs {
                 }
                 let mu_strategy = match self.mu_strategy {
                     MuChoice::Monotone => MuStrategy::Monotone,
-                    MuChoice::Adaptive => {
-                        bail!("--mu-strategy adaptive is not available in the native solver")
-                    }
+                    MuChoice::Adaptive => MuStrategy::Adaptive,
                 };
                 let options = IpmOptions {
                     tol: self.tol,

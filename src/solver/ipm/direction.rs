@@ -12,9 +12,19 @@ use super::workspace::State;
 
 impl<K: KktSolver> Iteration<K> {
     /// Assembles and factors the KKT matrix with IPOPT's inertia correction (Algorithm
-    /// IC), then computes the full search direction into `ws.dir`. Returns δ_w, or `None`
-    /// if no perturbation gives the right inertia (the restoration phase is next).
+    /// IC), then computes the full search direction of the barrier problem for `st.mu`
+    /// into `ws.dir`. Returns δ_w, or `None` if no perturbation gives the right inertia
+    /// (the restoration phase is next).
     pub(crate) fn direction(&mut self, st: &mut State) -> Option<f64> {
+        let mu = st.mu;
+        self.direction_for(st, mu)
+    }
+
+    /// [`direction`](Self::direction) for the barrier parameter `rhs_mu` in the
+    /// right-hand side (the barrier gradient and the bound multipliers' step); the
+    /// constraint perturbation δ_c is that of `st.mu`. The direction is affine in
+    /// `rhs_mu`, which the adaptive barrier update uses.
+    pub(crate) fn direction_for(&mut self, st: &mut State, rhs_mu: f64) -> Option<f64> {
         let (n, m) = (self.layout.n, self.layout.m);
         let mu = st.mu;
         {
@@ -35,17 +45,9 @@ impl<K: KktSolver> Iteration<K> {
             for (k, &sk) in layout.s_upper.iter().enumerate() {
                 ws.d_s[sk] += ws.it.vu[k] / (layout.s_u(sk) - ws.it.s[sk]);
             }
-            for j in 0..n {
-                ws.phi_x[j] = if layout.fixed[j] { 0.0 } else { ws.grad[j] };
-            }
-            barrier_gradient(layout, &ws.it.x, &ws.it.s, mu, &mut ws.phi_x, &mut ws.phi_s);
-            for j in 0..n {
-                if layout.fixed[j] {
-                    ws.phi_x[j] = 0.0;
-                }
-            }
             self.asm.load(Some(&ws.hess), &ws.jac);
         }
+        self.set_barrier_gradient(rhs_mu);
         let expected = expected_inertia(n, m);
         let mut delta_w = 0.0;
         let mut delta_c = 0.0;
@@ -64,7 +66,7 @@ impl<K: KktSolver> Iteration<K> {
                 // with δ_c then only preconditions); only where that refinement does not
                 // converge (a truly rank-deficient Jacobian) does the direction keep δ_c.
                 if delta_c > 0.0 && self.set_refinement_shift(delta_c) {
-                    match self.solve_direction(st.mu, false) {
+                    match self.solve_direction(rhs_mu, false) {
                         Some(ratio) if ratio <= MAX_RESIDUAL_RATIO => {
                             if delta_w > 0.0 {
                                 st.delta_w_last = delta_w;
@@ -76,7 +78,7 @@ impl<K: KktSolver> Iteration<K> {
                         }
                     }
                 }
-                match self.solve_direction(st.mu, false) {
+                match self.solve_direction(rhs_mu, false) {
                     Some(ratio) if ratio <= MAX_RESIDUAL_RATIO => {
                         if delta_w > 0.0 {
                             st.delta_w_last = delta_w;
@@ -109,6 +111,22 @@ impl<K: KktSolver> Iteration<K> {
                 }
             }
             attempt += 1;
+        }
+    }
+
+    /// The gradient of the barrier objective φ_μ into `ws.phi_x`, `ws.phi_s` (0 at fixed
+    /// variables): the right-hand side of the direction and the slope of the line search.
+    pub(crate) fn set_barrier_gradient(&mut self, mu: f64) {
+        let layout = &self.layout;
+        let ws = &mut self.ws;
+        for j in 0..layout.n {
+            ws.phi_x[j] = if layout.fixed[j] { 0.0 } else { ws.grad[j] };
+        }
+        barrier_gradient(layout, &ws.it.x, &ws.it.s, mu, &mut ws.phi_x, &mut ws.phi_s);
+        for j in 0..layout.n {
+            if layout.fixed[j] {
+                ws.phi_x[j] = 0.0;
+            }
         }
     }
 

@@ -59,6 +59,17 @@ impl Iterate {
         axpy_into(&mut self.vu, &base.vu, alpha, &dir.vu);
     }
 
+    /// Copies every component of `other` (same shape) without allocating.
+    pub fn copy_from(&mut self, other: &Self) {
+        self.x.copy_from_slice(&other.x);
+        self.s.copy_from_slice(&other.s);
+        self.y.copy_from_slice(&other.y);
+        self.zl.copy_from_slice(&other.zl);
+        self.zu.copy_from_slice(&other.zu);
+        self.vl.copy_from_slice(&other.vl);
+        self.vu.copy_from_slice(&other.vu);
+    }
+
     /// ‖(x, s)‖∞ of a direction.
     pub fn primal_inf_norm(&self) -> f64 {
         inf_norm(&self.x).max(inf_norm(&self.s))

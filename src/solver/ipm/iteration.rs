@@ -21,9 +21,7 @@ use super::kkt::KktSolver;
 use super::log::{IterationRecord, StepKind};
 use super::options::{IpmOptions, MuStrategy};
 use super::problem::{Layout, RowKind};
-use super::residuals::{
-    Errors, barrier_objective, bound_violation, complementarity, constraint_residual,
-};
+use super::residuals::{Errors, barrier_objective, bound_violation, constraint_residual};
 use super::workspace::{State, Workspace};
 use crate::solver::{Nlp, SolveResult, SolveStatus};
 
@@ -257,7 +255,11 @@ impl<K: KktSolver> Iteration<K> {
             delta_c_step: 0.0,
             factorizations_step: 0,
             iter: 0,
+            free_mu: true,
+            mu_max: -1.0,
+            tiny_step: false,
         };
+        self.ws.mu_filter.clear();
         self.ws.filter.clear();
         let mut rec = IterationRecord {
             iter: iter_offset,
@@ -302,27 +304,23 @@ impl<K: KktSolver> Iteration<K> {
             {
                 return (Outcome::NumericalFailure, st.iter);
             }
-            // Barrier parameter update (monotone Fiacco–McCormick).
-            match opts.mu_strategy {
+            // Barrier parameter update (the `barrier` module).
+            let free_mu = match opts.mu_strategy {
                 MuStrategy::Monotone => {
-                    let mu_min = opts.tol.min(opts.compl_inf_tol) / 10.0;
-                    while st.mu > mu_min
-                        && err.scaled(complementarity(&self.layout, &self.ws.it, st.mu))
-                            <= opts.barrier_tol_factor * st.mu
-                    {
-                        let new_mu = (opts.mu_linear_decrease_factor * st.mu)
-                            .min(st.mu.powf(opts.mu_superlinear_decrease_power))
-                            .max(mu_min);
-                        st.mu = new_mu;
-                        st.tau = opts.tau_min.max(1.0 - st.mu);
-                        self.ws.filter.clear();
-                    }
+                    self.monotone_mu_update(&mut st, &err);
+                    false
                 }
-            }
+                MuStrategy::Adaptive => self.adaptive_mu_mode(&mut st, &err),
+            };
             st.iter += 1;
-            // Search direction with inertia correction, then the line search; the
-            // restoration phase where either fails.
-            let delta_w = self.direction(&mut st);
+            // Search direction with inertia correction (in the adaptive free mode with
+            // the choice of μ), then the line search; the restoration phase where either
+            // fails.
+            let delta_w = if free_mu {
+                self.free_mu_direction(&mut st, &err)
+            } else {
+                self.direction(&mut st)
+            };
             let step = match delta_w {
                 Some(_) => self.line_search(nlp, &st),
                 None => None,
@@ -339,6 +337,7 @@ impl<K: KktSolver> Iteration<K> {
                     rec.alpha_du = ls.alpha_du;
                     rec.step_kind = ls.kind;
                     rec.ls = ls.trials;
+                    st.tiny_step = ls.kind == StepKind::Tiny;
                     if let Some((t, p)) = ls.augment {
                         self.ws.filter.add(t, p);
                     }

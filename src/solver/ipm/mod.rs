@@ -54,6 +54,7 @@
 
 mod algebra;
 mod assembly;
+mod barrier;
 mod constants;
 mod direction;
 mod error;

@@ -10,6 +10,12 @@ pub enum MuStrategy {
     /// `κ_ε μ`, and the filter is reset.
     #[default]
     Monotone,
+    /// IPOPT's adaptive strategy (`mu_strategy adaptive` with its default quality-function
+    /// oracle and obj-constr-filter globalization; Nocedal, Wächter & Waltz 2009): μ is
+    /// chosen every iteration from the affine-scaling and centring directions while the
+    /// iterates make progress, and by the monotone rule otherwise. See the `barrier`
+    /// module.
+    Adaptive,
 }
 
 /// Options of [`IpmSolver`](super::IpmSolver). Names and defaults follow IPOPT.

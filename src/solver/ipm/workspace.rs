@@ -13,6 +13,10 @@ pub(crate) struct Workspace {
     pub trial: Iterate,
     pub dir: Iterate,
     pub dir_soc: Iterate,
+    /// The affine-scaling direction (μ = 0) and the centring direction of the adaptive
+    /// barrier update.
+    pub dir_aff: Iterate,
+    pub dir_cen: Iterate,
     pub f: f64,
     pub grad: Vec<f64>,
     pub g: Vec<f64>,
@@ -37,6 +41,8 @@ pub(crate) struct Workspace {
     /// The diagonal the KKT solves refine against on top of the factored matrix (n + m).
     pub refine_shift: Vec<f64>,
     pub filter: Filter,
+    /// The adaptive barrier update's filter of (θ, f) pairs, without margins.
+    pub mu_filter: Filter,
     /// Iterative-refinement steps of the KKT solves since the last direction began
     /// (second-order corrections included).
     pub refinements: usize,
@@ -52,6 +58,8 @@ impl Workspace {
             trial: Iterate::zeros(layout),
             dir: Iterate::zeros(layout),
             dir_soc: Iterate::zeros(layout),
+            dir_aff: Iterate::zeros(layout),
+            dir_cen: Iterate::zeros(layout),
             f: 0.0,
             grad: vec![0.0; n],
             g: vec![0.0; m],
@@ -75,6 +83,7 @@ impl Workspace {
             rhs: vec![0.0; n + m],
             refine_shift: vec![0.0; n + m],
             filter: Filter::with_capacity(2 * max_iter.min(100_000) + 8),
+            mu_filter: Filter::with_capacity(max_iter.min(100_000) + 8),
             refinements: 0,
             evaluated: false,
         }
@@ -94,6 +103,11 @@ pub(crate) struct State {
     /// KKT factorizations of the last direction.
     pub factorizations_step: usize,
     pub iter: usize,
+    /// Adaptive barrier update: whether the iteration is in the free mode, μ_max (negative
+    /// until set from the first iterate), and whether the last step was a tiny one.
+    pub free_mu: bool,
+    pub mu_max: f64,
+    pub tiny_step: bool,
 }
 
 impl Workspace {
