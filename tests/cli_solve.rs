@@ -238,7 +238,7 @@ fn stretch_solves_the_same_motion_on_a_finer_grid() {
 fn linear_solver_choices_reach_the_same_optimum() {
     let dir = std::env::temp_dir().join(format!("hopper-test-linear-{}", std::process::id()));
     let mut costs = Vec::new();
-    for choice in ["sparse-ldl", "pivoting-fallback", "block-ldl"] {
+    for choice in ["sparse-ldl", "pivoting-fallback", "block-ldl", "lu-solve"] {
         let out_dir = dir.join(choice);
         let out = hopper(&[
             "solve",

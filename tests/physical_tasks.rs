@@ -127,9 +127,9 @@ fn physical_back_flip_is_real_and_its_implicit_euler_twin_is_not() {
     assert!(ie_replay.deviation.theta1.max(ie_replay.deviation.theta2) > 0.5);
 }
 
-/// The native solver with IPOPT's adaptive barrier update (and the pivoting fallback of the
-/// KKT factorization) reaches the monotone rule's optimum of the physical back flip, and the
-/// plan is real.
+/// The native solver with IPOPT's adaptive barrier update (with the pivoting fallback of
+/// the KKT factorization, and with the LU solves) reaches the monotone rule's optimum of the
+/// physical back flip, and the plans are real.
 #[test]
 fn physical_back_flip_with_the_adaptive_barrier_update() {
     use hopper::app::pipeline::LinearSolver;
@@ -137,18 +137,23 @@ fn physical_back_flip_with_the_adaptive_barrier_update() {
     let task = builtin("back-flip-physical").expect("built in");
     let monotone =
         solve_task(&task, &Backend::native(default_native_options()), None).expect("solve runs");
-    let adaptive = Backend::Native(
-        hopper::solver::ipm::IpmOptions {
-            mu_strategy: MuStrategy::Adaptive,
-            ..default_native_options()
-        },
-        LinearSolver::PivotingFallback,
-    );
-    let outcome = solve_task(&task, &adaptive, None).expect("solve runs");
-    assert_eq!(outcome.result.status, SolveStatus::Converged);
-    let (a, m) = (outcome.result.objective, monotone.result.objective);
-    assert!((a - m).abs() <= 1e-6 * m, "adaptive {a} vs monotone {m}");
-    assert_real(&outcome.file);
+    for linear in [LinearSolver::PivotingFallback, LinearSolver::LuSolve] {
+        let adaptive = Backend::Native(
+            hopper::solver::ipm::IpmOptions {
+                mu_strategy: MuStrategy::Adaptive,
+                ..default_native_options()
+            },
+            linear,
+        );
+        let outcome = solve_task(&task, &adaptive, None).expect("solve runs");
+        assert_eq!(outcome.result.status, SolveStatus::Converged, "{linear:?}");
+        let (a, m) = (outcome.result.objective, monotone.result.objective);
+        assert!(
+            (a - m).abs() <= 1e-6 * m,
+            "{linear:?}: adaptive {a} vs monotone {m}"
+        );
+        assert_real(&outcome.file);
+    }
 }
 
 #[test]

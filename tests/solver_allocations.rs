@@ -12,6 +12,7 @@ use std::sync::atomic::{AtomicUsize, Ordering::Relaxed};
 use hopper::app::pipeline::default_native_options;
 use hopper::ocp::{HopperNlp, tasks};
 use hopper::solver::SolveStatus;
+use hopper::solver::ipm::kkt::{KktSolver, LuSolve, SparseLdl};
 use hopper::solver::ipm::{IpmOptions, IpmSolver, IterationRecord, MuStrategy};
 
 /// `System` with a counter of allocation calls (reallocations included).
@@ -52,7 +53,7 @@ static ALLOCATOR: Counting = Counting {
 
 /// Allocation calls seen at every iteration record of one solve of `name`, the solve's
 /// status and whether it entered the restoration phase.
-fn watched(
+fn watched<K: KktSolver>(
     name: &str,
     preallocate_restoration: bool,
     mu_strategy: MuStrategy,
@@ -64,7 +65,7 @@ fn watched(
         mu_strategy,
         ..default_native_options()
     };
-    let mut solver: IpmSolver = IpmSolver::new(&nlp, options).expect("a valid problem");
+    let mut solver: IpmSolver<K> = IpmSolver::new(&nlp, options).expect("a valid problem");
     let mut marks: Vec<usize> = Vec::with_capacity(100_000);
     let mut restored = false;
     let mut log = |record: &IterationRecord| {
@@ -88,7 +89,7 @@ fn grown(marks: &[usize]) -> usize {
 fn no_heap_allocation_from_the_second_iteration_on() {
     let mut restored_somewhere = false;
     for name in tasks::BUILTIN_TASKS.iter().chain(&tasks::PHYSICAL_TASKS) {
-        let (marks, status, restored) = watched(name, true, MuStrategy::Monotone);
+        let (marks, status, restored) = watched::<SparseLdl>(name, true, MuStrategy::Monotone);
         assert_eq!(status, SolveStatus::Converged, "{name}");
         assert!(marks.len() > 3, "{name}: {} records", marks.len());
         assert_eq!(
@@ -101,7 +102,7 @@ fn no_heap_allocation_from_the_second_iteration_on() {
     // By default the restoration solver is built on demand; a solve that never needs it
     // allocates nothing after its second iteration either.
     for name in tasks::BUILTIN_TASKS {
-        let (marks, _, restored) = watched(name, false, MuStrategy::Monotone);
+        let (marks, _, restored) = watched::<SparseLdl>(name, false, MuStrategy::Monotone);
         assert!(!restored, "{name}");
         assert_eq!(grown(&marks), 0, "{name}, restoration solver on demand");
     }
@@ -109,7 +110,14 @@ fn no_heap_allocation_from_the_second_iteration_on() {
     assert!(restored_somewhere);
     // The adaptive barrier update's second solve and quality-function search use the
     // workspace too.
-    let (marks, status, _) = watched("back-flip-physical", true, MuStrategy::Adaptive);
+    let (marks, status, _) = watched::<SparseLdl>("back-flip-physical", true, MuStrategy::Adaptive);
     assert_eq!(status, SolveStatus::Converged);
     assert_eq!(grown(&marks), 0, "back-flip-physical, adaptive μ");
+    // The sparse LU of `LuSolve` reuses its numeric storage once the fill has settled (on
+    // these tasks from the first factorization on).
+    for name in ["back-flip-physical", "forward-hop-physical"] {
+        let (marks, status, _) = watched::<LuSolve>(name, true, MuStrategy::Adaptive);
+        assert_eq!(status, SolveStatus::Converged, "{name}");
+        assert_eq!(grown(&marks), 0, "{name}, LuSolve");
+    }
 }

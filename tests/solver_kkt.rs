@@ -2,7 +2,7 @@
 //! count, and solutions against the dense matrix.
 
 use hopper::solver::ipm::kkt::{
-    FactorizationKind, FaerLdlt, Inertia, KktPattern, KktSolver, SparseLdl,
+    FactorizationKind, FaerLdlt, Inertia, KktPattern, KktSolver, LuSolve, SparseLdl,
 };
 use nalgebra::{DMatrix, DVector, SymmetricEigen};
 
@@ -137,6 +137,7 @@ fn counted_inertia_matches_dense_eigenvalues_and_solves_are_accurate() {
         let b = DVector::from_fn(n + m, |_, _| rng.next());
         check::<FaerLdlt>(&pattern, &values, &dense, &b, inertia, case);
         check::<SparseLdl>(&pattern, &values, &dense, &b, inertia, case);
+        check::<LuSolve>(&pattern, &values, &dense, &b, inertia, case);
         checked += 1;
     }
     assert!(checked > 200, "only {checked} nonsingular cases");
@@ -267,10 +268,83 @@ fn refinement_shift_solves_the_unshifted_matrix() {
         for residual in [
             shifted::<SparseLdl>(&pattern, &values, &dense, &b, n),
             shifted::<FaerLdlt>(&pattern, &values, &dense, &b, n),
+            shifted::<LuSolve>(&pattern, &values, &dense, &b, n),
         ] {
             assert!(residual <= 1e-9 * (1.0 + b.amax()), "residual {residual:e}");
         }
         checked += 1;
     }
     assert!(checked >= 20, "only {checked} cases");
+}
+
+/// Two nearly dependent constraint rows (a singular value ~2e-6 of J, so the dual block's
+/// smallest eigenvalue, ~4e-12, lies below the static regularization 1e-10): the
+/// regularized factorization's refinement converges at a rate near 1 and stops early (85%
+/// relative error, measured), the LU of the unregularized matrix solves it to rounding
+/// times the condition number (2e-5).
+#[test]
+fn lu_solve_is_accurate_where_the_regularization_is_not() {
+    let (n, m) = (4, 2);
+    let eps = 3e-6;
+    let mut entries = Vec::new();
+    let mut raw = Vec::new();
+    for j in 0..n {
+        entries.push((j, j));
+        raw.push(1.0 + j as f64);
+    }
+    // J = [[1, 1, 0, 0], [1, 1 + eps, 0, 0]] (rows n, n + 1); both also touch x2.
+    for (r, c, v) in [
+        (n, 0, 1.0),
+        (n, 1, 1.0),
+        (n, 2, 0.5),
+        (n + 1, 0, 1.0),
+        (n + 1, 1, 1.0 + eps),
+        (n + 1, 2, 0.5),
+    ] {
+        entries.push((r, c));
+        raw.push(v);
+    }
+    let (pattern, values) = assemble(n, m, &entries, &raw);
+    let mut dense = DMatrix::zeros(n + m, n + m);
+    for (&(r, c), &v) in entries.iter().zip(&raw) {
+        dense[(r, c)] = v;
+        dense[(c, r)] = v;
+    }
+    let b = DVector::from_fn(n + m, |i, _| 1.0 + i as f64);
+    let exact = dense.clone().lu().solve(&b).expect("nonsingular");
+    let error = |x: &[f64]| (DVector::from_column_slice(x) - &exact).amax() / exact.amax();
+    let solve = |solver: &mut dyn FnMut(&mut [f64])| {
+        let mut x = b.as_slice().to_vec();
+        solver(&mut x);
+        x
+    };
+    let mut lu = LuSolve::new(&pattern).expect("analysis");
+    assert_eq!(
+        lu.factor(&values).expect("right length"),
+        Inertia {
+            positive: n,
+            negative: m,
+            zero: 0
+        }
+    );
+    let x_lu = solve(&mut |x| {
+        lu.solve(x).expect("factored");
+    });
+    let mut ldl = SparseLdl::new(&pattern).expect("analysis");
+    ldl.factor(&values).expect("right length");
+    let x_ldl = solve(&mut |x| {
+        ldl.solve(x).expect("factored");
+    });
+    // The matrix's condition number is ~1e11: the LU's error is rounding times that.
+    assert!(
+        error(&x_lu) < 1e-3,
+        "LuSolve: relative error {:e}",
+        error(&x_lu)
+    );
+    assert!(
+        error(&x_lu) < 1e-3 * error(&x_ldl),
+        "LuSolve {:e} vs SparseLdl {:e}",
+        error(&x_lu),
+        error(&x_ldl)
+    );
 }

@@ -141,6 +141,11 @@ pub enum LinearSolver {
     /// [`AutoKkt`](crate::solver::ipm::kkt::AutoKkt): `SparseLdl` where the problem has no
     /// stage structure).
     BlockLdl,
+    /// [`LuSolve`](crate::solver::ipm::kkt::LuSolve): `PivotingFallback`'s inertia, and
+    /// the directions of a sparse LU with partial pivoting of the unregularized matrix
+    /// (accurate where the static regularization's refinement stalls, as on the
+    /// Hermite–Simpson tasks; several times the time per iteration).
+    LuSolve,
 }
 
 /// Which NLP solver runs, with its options.
@@ -345,13 +350,14 @@ pub fn solve_task_from(
                     * scale.min(1.0).powi(2),
                 ..options.clone()
             };
-            use crate::solver::ipm::kkt::{AutoKkt, PivotingFallback, SparseLdl};
+            use crate::solver::ipm::kkt::{AutoKkt, LuSolve, PivotingFallback, SparseLdl};
             match linear {
                 LinearSolver::SparseLdl => solve_native::<SparseLdl>(&nlp, options, log)?,
                 LinearSolver::PivotingFallback => {
                     solve_native::<PivotingFallback>(&nlp, options, log)?
                 }
                 LinearSolver::BlockLdl => solve_native::<AutoKkt>(&nlp, options, log)?,
+                LinearSolver::LuSolve => solve_native::<LuSolve>(&nlp, options, log)?,
             }
         }
         #[cfg(feature = "ipopt")]

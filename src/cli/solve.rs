@@ -44,6 +44,12 @@ pub enum LinearSolverChoice {
     PivotingFallback,
     /// The stage-wise factorization with Bunch–Kaufman pivoting on every matrix.
     BlockLdl,
+    /// The inertia of `pivoting-fallback`, and every direction from a sparse LU with
+    /// partial pivoting of the unregularized matrix: the Newton direction where the
+    /// regularized factorizations' refinement stalls (the Hermite–Simpson physical tasks;
+    /// with `--mu-strategy adaptive` they take 112 / 23 / 25 / 127 iterations), at several
+    /// times the time per iteration.
+    LuSolve,
 }
 
 impl From<LinearSolverChoice> for LinearSolver {
@@ -52,6 +58,7 @@ impl From<LinearSolverChoice> for LinearSolver {
             LinearSolverChoice::SparseLdl => LinearSolver::SparseLdl,
             LinearSolverChoice::PivotingFallback => LinearSolver::PivotingFallback,
             LinearSolverChoice::BlockLdl => LinearSolver::BlockLdl,
+            LinearSolverChoice::LuSolve => LinearSolver::LuSolve,
         }
     }
 }

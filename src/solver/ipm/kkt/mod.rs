@@ -28,11 +28,14 @@
 //!   [`SparseLdl`] otherwise.
 //! - [`fallback`]: [`PivotingFallback`], [`SparseLdl`], and [`BlockLdl`] on the matrices
 //!   where `SparseLdl`'s fixed order meets a zero pivot.
+//! - [`lu_solve`]: [`LuSolve`], `PivotingFallback`'s inertia and the directions of a sparse
+//!   LU with partial pivoting (faer) of the unregularized matrix.
 
 pub mod auto;
 pub mod block_ldl;
 pub mod faer_ldlt;
 pub mod fallback;
+pub mod lu_solve;
 pub mod pattern;
 mod refine;
 pub mod sparse_ldl;
@@ -41,6 +44,7 @@ pub use auto::AutoKkt;
 pub use block_ldl::BlockLdl;
 pub use faer_ldlt::{FactorizationKind, FaerLdlt};
 pub use fallback::PivotingFallback;
+pub use lu_solve::LuSolve;
 pub use pattern::KktPattern;
 pub use refine::STATIC_DUAL_REGULARIZATION;
 pub use sparse_ldl::SparseLdl;
