@@ -127,16 +127,23 @@ fn physical_back_flip_is_real_and_its_implicit_euler_twin_is_not() {
     assert!(ie_replay.deviation.theta1.max(ie_replay.deviation.theta2) > 0.5);
 }
 
-/// The native solver with IPOPT's adaptive barrier update (with the pivoting fallback of
-/// the KKT factorization, and with the LU solves) reaches the monotone rule's optimum of the
-/// physical back flip, and the plans are real.
+/// On the physical back flip the monotone rule with `SparseLdl` and the adaptive barrier
+/// update (the default) with the pivoting fallback or with the LU solves (the default) all
+/// reach the same optimum, and the plans are real.
 #[test]
-fn physical_back_flip_with_the_adaptive_barrier_update() {
+fn physical_back_flip_with_either_barrier_update() {
     use hopper::app::pipeline::LinearSolver;
     use hopper::solver::ipm::MuStrategy;
     let task = builtin("back-flip-physical").expect("built in");
-    let monotone =
-        solve_task(&task, &Backend::native(default_native_options()), None).expect("solve runs");
+    let monotone = Backend::Native(
+        hopper::solver::ipm::IpmOptions {
+            mu_strategy: MuStrategy::Monotone,
+            ..default_native_options()
+        },
+        LinearSolver::SparseLdl,
+    );
+    let monotone = solve_task(&task, &monotone, None).expect("solve runs");
+    assert_eq!(monotone.result.status, SolveStatus::Converged);
     for linear in [LinearSolver::PivotingFallback, LinearSolver::LuSolve] {
         let adaptive = Backend::Native(
             hopper::solver::ipm::IpmOptions {

@@ -109,20 +109,29 @@ pub fn replay(file: &SolutionFile) -> Result<Simulation, PipelineError> {
 pub const DEFAULT_CONSTR_VIOL_TOL: f64 = 1e-11;
 
 /// The native solver's options as `hopper solve` uses them by default: IPOPT's defaults with
-/// [`DEFAULT_CONSTR_VIOL_TOL`].
+/// [`DEFAULT_CONSTR_VIOL_TOL`] and IPOPT's adaptive barrier update
+/// ([`MuStrategy::Adaptive`](crate::solver::ipm::MuStrategy::Adaptive)). The paper's tasks
+/// have no bounds, so the barrier strategy does not change them; the Hermite–Simpson
+/// physical tasks take 112 / 23 / 25 / 127 iterations with it (and [`LinearSolver::Auto`]'s
+/// LU solves) against the monotone rule's 191 / 1,176 / 49 / 935, and IPOPT's 854 / 26 / 77 /
+/// 345 with its own default (README, Performance).
 pub fn default_native_options() -> crate::solver::ipm::IpmOptions {
     crate::solver::ipm::IpmOptions {
         constr_viol_tol: DEFAULT_CONSTR_VIOL_TOL,
+        mu_strategy: crate::solver::ipm::MuStrategy::Adaptive,
         ..Default::default()
     }
 }
 
 /// IPOPT's options as `hopper solve --solver ipopt` uses them by default (silent), with
-/// [`DEFAULT_CONSTR_VIOL_TOL`].
+/// [`DEFAULT_CONSTR_VIOL_TOL`] and, as the native solver's, the adaptive barrier update
+/// (`mu_strategy adaptive`): on the physical tasks it takes 118 / 23 / 25 / 126 iterations
+/// against its monotone rule's 854 / 26 / 77 / 345, to the native solver's optima.
 #[cfg(feature = "ipopt")]
 pub fn default_ipopt_options() -> crate::solver::ipopt::IpoptOptions {
     crate::solver::ipopt::IpoptOptions {
         constr_viol_tol: DEFAULT_CONSTR_VIOL_TOL,
+        mu_strategy: crate::solver::ipopt::MuStrategy::Adaptive,
         ..Default::default()
     }
 }
@@ -130,9 +139,14 @@ pub fn default_ipopt_options() -> crate::solver::ipopt::IpoptOptions {
 /// The KKT linear solver of the native interior-point method.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum LinearSolver {
-    /// [`SparseLdl`](crate::solver::ipm::kkt::SparseLdl): sparse LDLᵀ in a fixed AMD order,
-    /// no pivoting (the default; the fastest per iteration).
+    /// By the task's transcription (the default): [`LuSolve`](Self::LuSolve) under
+    /// Hermite–Simpson, whose nearly dependent foot-pin rows stall the regularized
+    /// factorizations' refinement, and [`SparseLdl`](Self::SparseLdl) under implicit Euler,
+    /// where it is exact enough and about 3× faster.
     #[default]
+    Auto,
+    /// [`SparseLdl`](crate::solver::ipm::kkt::SparseLdl): sparse LDLᵀ in a fixed AMD order,
+    /// no pivoting (the fastest per iteration).
     SparseLdl,
     /// [`PivotingFallback`](crate::solver::ipm::kkt::PivotingFallback): `SparseLdl`, and the
     /// stage-wise Bunch–Kaufman pivoting of `BlockLdl` on the matrices where it breaks down.
@@ -351,8 +365,15 @@ pub fn solve_task_from(
                 ..options.clone()
             };
             use crate::solver::ipm::kkt::{AutoKkt, LuSolve, PivotingFallback, SparseLdl};
+            let linear = match (linear, task.scheme) {
+                (LinearSolver::Auto, crate::ocp::Scheme::HermiteSimpson) => LinearSolver::LuSolve,
+                (LinearSolver::Auto, _) => LinearSolver::SparseLdl,
+                (other, _) => *other,
+            };
             match linear {
-                LinearSolver::SparseLdl => solve_native::<SparseLdl>(&nlp, options, log)?,
+                LinearSolver::SparseLdl | LinearSolver::Auto => {
+                    solve_native::<SparseLdl>(&nlp, options, log)?
+                }
                 LinearSolver::PivotingFallback => {
                     solve_native::<PivotingFallback>(&nlp, options, log)?
                 }

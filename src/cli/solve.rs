@@ -24,18 +24,19 @@ pub enum SolverChoice {
 /// Barrier-parameter strategy.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum MuChoice {
-    /// Fiacco–McCormick monotone decrease (default).
+    /// Fiacco–McCormick monotone decrease (IPOPT's own default).
     Monotone,
-    /// IPOPT's adaptive strategy: μ chosen every iteration by the quality function while
-    /// the iterates make progress, the monotone rule otherwise (both solvers).
+    /// IPOPT's adaptive strategy (default, both solvers): μ chosen every iteration by the
+    /// quality function while the iterates make progress, the monotone rule otherwise. Tasks
+    /// without bounds (the paper's five) solve the same either way.
     Adaptive,
 }
 
 /// The native solver's KKT linear solver.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum LinearSolverChoice {
-    /// Sparse LDLᵀ in a fixed fill-reducing order, no pivoting (default; fastest per
-    /// iteration).
+    /// Sparse LDLᵀ in a fixed fill-reducing order, no pivoting (the default under implicit
+    /// Euler; fastest per iteration).
     SparseLdl,
     /// Sparse LDLᵀ, and a stage-wise factorization with Bunch–Kaufman pivoting on the
     /// matrices where the fixed order breaks down (on the Hermite–Simpson physical tasks it
@@ -46,9 +47,9 @@ pub enum LinearSolverChoice {
     BlockLdl,
     /// The inertia of `pivoting-fallback`, and every direction from a sparse LU with
     /// partial pivoting of the unregularized matrix: the Newton direction where the
-    /// regularized factorizations' refinement stalls (the Hermite–Simpson physical tasks;
-    /// with `--mu-strategy adaptive` they take 112 / 23 / 25 / 127 iterations), at several
-    /// times the time per iteration.
+    /// regularized factorizations' refinement stalls (the default under Hermite–Simpson,
+    /// whose physical tasks then take 112 / 23 / 25 / 127 iterations), at about 4× the time
+    /// per iteration.
     LuSolve,
 }
 
@@ -113,10 +114,11 @@ pub struct SolveArgs {
     #[arg(long, default_value_t = 3000)]
     pub max_iter: usize,
     /// Barrier-parameter update rule.
-    #[arg(long, value_enum, default_value_t = MuChoice::Monotone)]
+    #[arg(long, value_enum, default_value_t = MuChoice::Adaptive)]
     pub mu_strategy: MuChoice,
-    /// KKT linear solver of the native solver (with `--solver ipopt` use `--ipopt-option
-    /// linear_solver=NAME`).
+    /// KKT linear solver of the native solver [default: by the task's transcription:
+    /// lu-solve under Hermite–Simpson, sparse-ldl under implicit Euler] (with `--solver
+    /// ipopt` use `--ipopt-option linear_solver=NAME`).
     #[arg(long, value_enum)]
     pub linear_solver: Option<LinearSolverChoice>,
     /// Extra IPOPT option NAME=VALUE (repeatable; integers, numbers or strings), e.g.
