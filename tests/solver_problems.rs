@@ -334,24 +334,27 @@ fn hs071_with_the_adaptive_barrier_update() {
     assert!(a.windows(2).any(|w| w[1] > w[0]), "adaptive μ {a:?}");
 }
 
-/// Without bounds there is no complementarity: the adaptive update keeps μ at its minimum,
-/// and the QP still takes one Newton step.
+/// Without bounds there is no complementarity to balance: the adaptive update follows the
+/// monotone rule (the same log), and the QP still takes one Newton step; Rosenbrock too.
 #[test]
-fn adaptive_barrier_update_without_bounds() {
-    let (p, _) = equality_qp(7, vec![0.5; 6]);
+fn adaptive_barrier_update_without_bounds_is_the_monotone_rule() {
     let options = IpmOptions {
         mu_strategy: MuStrategy::Adaptive,
         ..IpmOptions::default()
     };
-    let (r, log) = solve_logged(&p, options);
+    let (p, _) = equality_qp(7, vec![0.5; 6]);
+    let (r, log) = solve_logged(&p, options.clone());
     assert_eq!(r.status, SolveStatus::Converged);
     assert_eq!(r.iterations, 1);
-    assert!(log[1].mu <= 1e-11, "μ = {}", log[1].mu);
+    assert_eq!(log, solve_logged(&p, IpmOptions::default()).1);
+    let p = rosenbrock();
+    let (r, log) = solve_logged(&p, options);
+    assert_eq!(r.status, SolveStatus::Converged);
+    assert_eq!(log, solve_logged(&p, IpmOptions::default()).1);
 }
 
-#[test]
-fn rosenbrock_from_the_classic_start() {
-    let p = Problem {
+fn rosenbrock() -> Problem {
+    Problem {
         n: 2,
         m: 0,
         x_l: vec![f64::NEG_INFINITY; 2],
@@ -373,7 +376,12 @@ fn rosenbrock_from_the_classic_start() {
             v[1] = s * (-400.0 * x[0]);
             v[2] = s * 200.0;
         }),
-    };
+    }
+}
+
+#[test]
+fn rosenbrock_from_the_classic_start() {
+    let p = rosenbrock();
     let (r, log) = solve_logged(&p, IpmOptions::default());
     assert_eq!(r.status, SolveStatus::Converged);
     assert!(

@@ -19,8 +19,10 @@
 //! the constraint violation (`adaptive_mu_globalization` obj-constr-filter, margin
 //! 10⁻⁵ · min(1, E₀)). Otherwise the *fixed* mode starts from μ = 0.8 · (average
 //! complementarity) and decreases μ by the monotone rule, until an iterate is acceptable
-//! to that filter again. A problem without bounds has no complementarity: μ stays at its
-//! minimum.
+//! to that filter again. A problem without bounds has no complementarity to balance: there
+//! the monotone rule runs (where IPOPT fixes μ at its minimum; the monotone rule's filter
+//! resets are measured to make the hopper's bound-free flips more robust from perturbed
+//! starts).
 
 use super::algebra::dot;
 use super::constants::MAX_RESIDUAL_RATIO;
@@ -101,13 +103,15 @@ impl<K: KktSolver> Iteration<K> {
     /// this iteration is in the free mode (then [`free_mu_direction`](Self::free_mu_direction)
     /// chooses μ); in the fixed mode μ is updated here.
     pub(crate) fn adaptive_mu_mode(&mut self, st: &mut State, err: &Errors) -> bool {
-        let opts = &self.options;
-        let mu_min = adaptive_mu_min(opts);
         if bound_count(&self.ws.it) == 0 {
-            st.mu = mu_min;
-            st.tau = opts.tau_min;
+            // No complementarity to balance: IPOPT sets μ to its minimum here; the monotone
+            // rule's filter resets make the bound-free flips more robust from perturbed
+            // starts (97/100 and 98/100 against 94/100 and 96/100 with μ at its minimum).
+            self.monotone_mu_update(st, err);
             return false;
         }
+        let opts = &self.options;
+        let mu_min = adaptive_mu_min(opts);
         if st.mu_max < 0.0 {
             st.mu_max = MU_MAX_FACT * average_complementarity(&self.layout, &self.ws.it);
         }

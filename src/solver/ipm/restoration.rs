@@ -26,7 +26,7 @@ use super::iteration::{
 };
 use super::kkt::KktSolver;
 use super::log::IterationRecord;
-use super::options::IpmOptions;
+use super::options::{IpmOptions, MuStrategy};
 use super::problem::{Layout, RowKind};
 use super::residuals::barrier_objective;
 use crate::solver::{EvalError, Nlp, SparsityPattern};
@@ -280,6 +280,15 @@ impl<K: KktSolver> RestorationPhase for Restoration<K> {
         inner_opts.restoration = false;
         inner_opts.preallocate_restoration = false;
         inner_opts.mu_init = mu.max(inf_norm(entry.c));
+        // The ℓ1 problem follows the barrier strategy the iteration runs: for a problem
+        // without bounds the adaptive update is the monotone rule (the `barrier` module), and
+        // so it is in its restoration problem too (whose p and n have bounds). Measured on
+        // the bound-free back flip from perturbed starts: 97/100 so, 93/100 with the
+        // adaptive update inside the restoration.
+        let bounded = layout.x_lower.len() + layout.x_upper.len() + layout.ns() > 0;
+        if !bounded {
+            inner_opts.mu_strategy = MuStrategy::Monotone;
+        }
         inner_opts.max_iter = entry.iterations_left;
         inner_opts.warm_start_bound_push = 1e-12;
         inner_opts.warm_start_mult_bound_push = 1e-12;
