@@ -237,27 +237,10 @@ fn stretch_solves_the_same_motion_on_a_finer_grid() {
 #[test]
 fn linear_solver_choices_reach_the_same_optimum() {
     let dir = std::env::temp_dir().join(format!("hopper-test-linear-{}", std::process::id()));
-    let mut costs = Vec::new();
-    for choice in ["sparse-ldl", "pivoting-fallback", "block-ldl", "lu-solve"] {
-        let out_dir = dir.join(choice);
-        let out = hopper(&[
-            "solve",
-            "vertical-hop",
-            "--linear-solver",
-            choice,
-            "-q",
-            "--out",
-            out_dir.to_str().unwrap(),
-        ]);
-        assert!(
-            out.status.success(),
-            "{choice}: {}",
-            String::from_utf8_lossy(&out.stderr)
-        );
-        let file = SolutionFile::read(&out_dir.join("vertical-hop").join("solution.json")).unwrap();
-        assert_eq!(file.solver.status, "converged", "{choice}");
-        costs.push(file.solver.cost.unwrap());
-    }
+    let costs: Vec<f64> = ["sparse-ldl", "pivoting-fallback", "block-ldl", "lu-solve"]
+        .into_iter()
+        .map(|choice| vertical_hop_cost(&dir, &["--linear-solver", choice]))
+        .collect();
     for c in &costs {
         assert!((c - costs[0]).abs() <= 1e-8 * costs[0], "{costs:?}");
     }
@@ -276,32 +259,38 @@ fn linear_solver_choices_reach_the_same_optimum() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
-/// `--mu-strategy adaptive` is the native solver's too (IPOPT's adaptive barrier update):
-/// the vertical hop reaches the same optimum as with the monotone rule.
+/// `--mu-strategy` chooses the barrier update of the native solver too (IPOPT's adaptive
+/// update by default): the vertical hop reaches the same optimum with either.
 #[test]
 fn adaptive_barrier_update_from_the_cli() {
     let dir = std::env::temp_dir().join(format!("hopper-test-mu-{}", std::process::id()));
-    let mut costs = Vec::new();
-    for strategy in ["monotone", "adaptive"] {
-        let out_dir = dir.join(strategy);
-        let out = hopper(&[
-            "solve",
-            "vertical-hop",
-            "--mu-strategy",
-            strategy,
-            "-q",
-            "--out",
-            out_dir.to_str().unwrap(),
-        ]);
-        assert!(
-            out.status.success(),
-            "{strategy}: {}",
-            String::from_utf8_lossy(&out.stderr)
-        );
-        let file = SolutionFile::read(&out_dir.join("vertical-hop").join("solution.json")).unwrap();
-        assert_eq!(file.solver.status, "converged", "{strategy}");
-        costs.push(file.solver.cost.unwrap());
-    }
+    let costs: Vec<f64> = ["monotone", "adaptive"]
+        .into_iter()
+        .map(|strategy| vertical_hop_cost(&dir, &["--mu-strategy", strategy]))
+        .collect();
     assert!((costs[1] - costs[0]).abs() <= 1e-8 * costs[0], "{costs:?}");
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// Solves the vertical hop with `options` into a directory of `dir` named after them,
+/// checks that it converged and returns its cost.
+fn vertical_hop_cost(dir: &std::path::Path, options: &[&str]) -> f64 {
+    let out_dir = dir.join(options.join("_"));
+    let mut args = vec![
+        "solve",
+        "vertical-hop",
+        "-q",
+        "--out",
+        out_dir.to_str().unwrap(),
+    ];
+    args.extend_from_slice(options);
+    let out = hopper(&args);
+    assert!(
+        out.status.success(),
+        "{options:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let file = SolutionFile::read(&out_dir.join("vertical-hop").join("solution.json")).unwrap();
+    assert_eq!(file.solver.status, "converged", "{options:?}");
+    file.solver.cost.unwrap()
 }

@@ -251,31 +251,30 @@ impl<K: KktSolver> Iteration<K> {
                 q_mid1 = self.quality_function(mid1, tau);
             }
         }
-        let (mut sigma, q) = if q_mid1 < q_mid2 {
+        let (sigma, q) = if q_mid1 < q_mid2 {
             (mid1, q_mid1)
         } else {
             (mid2, q_mid2)
         };
-        if up == sigma_up_in {
-            let q_end = if q_up < 0.0 {
-                self.quality_function(up, tau)
-            } else {
-                q_up
-            };
-            if q_end < q {
-                sigma = up;
-            }
+        // An end of the interval that the search never moved is compared too.
+        let end = if up == sigma_up_in {
+            Some((up, q_up))
         } else if lo == sigma_lo_in {
-            let q_end = if q_lo < 0.0 {
-                self.quality_function(lo, tau)
-            } else {
-                q_lo
-            };
-            if q_end < q {
-                sigma = lo;
+            Some((lo, q_lo))
+        } else {
+            None
+        };
+        match end {
+            Some((s_end, q_end)) => {
+                let q_end = if q_end < 0.0 {
+                    self.quality_function(s_end, tau)
+                } else {
+                    q_end
+                };
+                if q_end < q { s_end } else { sigma }
             }
+            None => sigma,
         }
-        sigma
     }
 
     /// The quality function q(σ) of the step `dir_aff + σ dir_cen` (written into

@@ -25,13 +25,17 @@
 //!   general factorization), selected by [`IpmSolver`]'s type parameter; and, for a
 //!   pattern with the stage structure of an optimal control problem, the block-tridiagonal
 //!   [`BlockLdl`](kkt::BlockLdl) with Bunch–Kaufman pivoting ([`AutoKkt`](kkt::AutoKkt)
-//!   picks it where the pattern's stages allow, `IpmSolver<AutoKkt>`).
+//!   picks it where the pattern's stages allow, `IpmSolver<AutoKkt>`); and
+//!   [`LuSolve`](kkt::LuSolve), an LDLᵀ's inertia with the directions of a sparse LU of the
+//!   unregularized matrix, for KKT matrices whose regularized factorizations refine poorly.
 //! - `solver`: [`IpmSolver`], the core iteration with its restoration phase.
+//! - `barrier`: the barrier-parameter updates, IPOPT's monotone rule and its adaptive
+//!   strategy ([`MuStrategy`]).
 //! - `iteration`: the core iteration (Algorithm A) and its parts `init` (bound push,
 //!   least-squares multipliers), `direction` (inertia correction, Algorithm IC) and
 //!   `line_search` (fraction to the boundary, filter line search with switching condition,
-//!   Armijo and second-order corrections); monotone barrier update, κ_σ safeguard of the
-//!   bound multipliers. It reaches the restoration phase only through a narrow trait.
+//!   Armijo and second-order corrections); κ_σ safeguard of the bound multipliers. It
+//!   reaches the restoration phase only through a narrow trait.
 //! - `restoration`: the ℓ1 feasibility restoration phase, solved by the same iteration.
 //! - [`log`]: [`IterationRecord`], one row of IPOPT's iteration log.
 //!
