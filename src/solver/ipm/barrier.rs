@@ -72,13 +72,8 @@ pub(crate) fn average_complementarity(layout: &Layout, it: &Iterate) -> f64 {
     for (k, &sk) in layout.s_upper.iter().enumerate() {
         sum += (layout.s_u(sk) - it.s[sk]) * it.vu[k];
     }
-    let count = bound_count(it);
+    let count = it.bound_count();
     if count > 0 { sum / count as f64 } else { 0.0 }
-}
-
-/// Number of finite bounds (bound multipliers) of an iterate.
-fn bound_count(it: &Iterate) -> usize {
-    it.zl.len() + it.zu.len() + it.vl.len() + it.vu.len()
 }
 
 impl<K: KktSolver> Iteration<K> {
@@ -103,7 +98,7 @@ impl<K: KktSolver> Iteration<K> {
     /// this iteration is in the free mode (then [`free_mu_direction`](Self::free_mu_direction)
     /// chooses μ); in the fixed mode μ is updated here.
     pub(crate) fn adaptive_mu_mode(&mut self, st: &mut State, err: &Errors) -> bool {
-        if bound_count(&self.ws.it) == 0 {
+        if self.ws.it.bound_count() == 0 {
             // No complementarity to balance: IPOPT sets μ to its minimum here; the monotone
             // rule's filter resets make the bound-free flips more robust from perturbed
             // starts (97/100 and 98/100 against 94/100 and 96/100 with μ at its minimum).
@@ -311,7 +306,7 @@ impl<K: KktSolver> Iteration<K> {
         let per = |v: f64, count: usize| if count > 0 { v / count as f64 } else { 0.0 };
         per((1.0 - alpha_du).powi(2) * dual2, n_dual)
             + per((1.0 - alpha_pr).powi(2) * primal2, layout.m)
-            + per(compl, bound_count(it))
+            + per(compl, it.bound_count())
     }
 }
 

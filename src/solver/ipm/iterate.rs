@@ -78,10 +78,12 @@ impl Iterate {
     /// Sum of the absolute values of all bound multipliers, and their count.
     pub fn bound_mult_l1(&self) -> (f64, usize) {
         let sum = l1(&self.zl) + l1(&self.zu) + l1(&self.vl) + l1(&self.vu);
-        (
-            sum,
-            self.zl.len() + self.zu.len() + self.vl.len() + self.vu.len(),
-        )
+        (sum, self.bound_count())
+    }
+
+    /// Number of finite bounds of variables and slacks (one multiplier each).
+    pub fn bound_count(&self) -> usize {
+        self.zl.len() + self.zu.len() + self.vl.len() + self.vu.len()
     }
 }
 

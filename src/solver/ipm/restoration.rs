@@ -285,8 +285,7 @@ impl<K: KktSolver> RestorationPhase for Restoration<K> {
         // so it is in its restoration problem too (whose p and n have bounds). Measured on
         // the bound-free back flip from perturbed starts: 97/100 so, 93/100 with the
         // adaptive update inside the restoration.
-        let bounded = layout.x_lower.len() + layout.x_upper.len() + layout.ns() > 0;
-        if !bounded {
+        if entry.it.bound_count() == 0 {
             inner_opts.mu_strategy = MuStrategy::Monotone;
         }
         inner_opts.max_iter = entry.iterations_left;
