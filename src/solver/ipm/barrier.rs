@@ -32,7 +32,7 @@ use super::kkt::KktSolver;
 use super::line_search::{fraction_to_boundary_dual, fraction_to_boundary_primal};
 use super::options::IpmOptions;
 use super::problem::Layout;
-use super::residuals::{Errors, complementarity};
+use super::residuals::{Errors, bound_pairs, complementarity};
 use super::workspace::State;
 
 /// IPOPT's `mu_max_fact`: μ_max is this times the initial average complementarity.
@@ -56,22 +56,17 @@ pub(crate) fn adaptive_mu_min(opts: &IpmOptions) -> f64 {
     1e-11f64.min(0.5 * opts.tol.min(opts.compl_inf_tol))
 }
 
+/// The monotone rule's next μ: max(floor, min(κ_μ μ, μ^θ_μ)).
+fn decreased_mu(opts: &IpmOptions, mu: f64, floor: f64) -> f64 {
+    (opts.mu_linear_decrease_factor * mu)
+        .min(mu.powf(opts.mu_superlinear_decrease_power))
+        .max(floor)
+}
+
 /// The average complementarity Σ (distance · multiplier) / (number of bounds); 0 without
 /// bounds.
 pub(crate) fn average_complementarity(layout: &Layout, it: &Iterate) -> f64 {
-    let mut sum = 0.0;
-    for (k, &j) in layout.x_lower.iter().enumerate() {
-        sum += (it.x[j] - layout.x_l[j]) * it.zl[k];
-    }
-    for (k, &j) in layout.x_upper.iter().enumerate() {
-        sum += (layout.x_u[j] - it.x[j]) * it.zu[k];
-    }
-    for (k, &sk) in layout.s_lower.iter().enumerate() {
-        sum += (it.s[sk] - layout.s_l(sk)) * it.vl[k];
-    }
-    for (k, &sk) in layout.s_upper.iter().enumerate() {
-        sum += (layout.s_u(sk) - it.s[sk]) * it.vu[k];
-    }
+    let sum: f64 = bound_pairs(layout, it).map(|(d, z)| d * z).sum();
     let count = it.bound_count();
     if count > 0 { sum / count as f64 } else { 0.0 }
 }
@@ -86,9 +81,7 @@ impl<K: KktSolver> Iteration<K> {
             && err.scaled(complementarity(&self.layout, &self.ws.it, st.mu))
                 <= opts.barrier_tol_factor * st.mu
         {
-            st.mu = (opts.mu_linear_decrease_factor * st.mu)
-                .min(st.mu.powf(opts.mu_superlinear_decrease_power))
-                .max(mu_min);
+            st.mu = decreased_mu(opts, st.mu, mu_min);
             st.tau = opts.tau_min.max(1.0 - st.mu);
             self.ws.filter.clear();
         }
@@ -134,9 +127,7 @@ impl<K: KktSolver> Iteration<K> {
         {
             let mu = st.mu;
             let floor = opts.tol.min(opts.compl_inf_tol) / (opts.barrier_tol_factor + 1.0);
-            st.mu = (opts.mu_linear_decrease_factor * mu)
-                .min(mu.powf(opts.mu_superlinear_decrease_power))
-                .max(floor);
+            st.mu = decreased_mu(opts, mu, floor);
             // IPOPT's fixed mode takes τ from the μ before the decrease.
             st.tau = opts.tau_min.max(1.0 - mu);
             self.ws.filter.clear();

@@ -75,22 +75,22 @@ pub(crate) fn lagrangian_gradients(
     }
 }
 
+/// (distance to the bound, its multiplier) for every finite bound of the variables and the
+/// slacks, in the layout's order (x_L, x_U, s_L, s_U).
+pub(crate) fn bound_pairs<'a>(
+    layout: &'a Layout,
+    it: &'a Iterate,
+) -> impl Iterator<Item = (f64, f64)> + 'a {
+    let xl = (layout.x_lower.iter().zip(&it.zl)).map(|(&j, &z)| (it.x[j] - layout.x_l[j], z));
+    let xu = (layout.x_upper.iter().zip(&it.zu)).map(|(&j, &z)| (layout.x_u[j] - it.x[j], z));
+    let sl = (layout.s_lower.iter().zip(&it.vl)).map(|(&k, &v)| (it.s[k] - layout.s_l(k), v));
+    let su = (layout.s_upper.iter().zip(&it.vu)).map(|(&k, &v)| (layout.s_u(k) - it.s[k], v));
+    xl.chain(xu).chain(sl).chain(su)
+}
+
 /// max |(x − x_L) z_L − μ|, … over all finite bounds of variables and slacks.
 pub(crate) fn complementarity(layout: &Layout, it: &Iterate, mu: f64) -> f64 {
-    let mut e = 0.0f64;
-    for (k, &j) in layout.x_lower.iter().enumerate() {
-        e = e.max(((it.x[j] - layout.x_l[j]) * it.zl[k] - mu).abs());
-    }
-    for (k, &j) in layout.x_upper.iter().enumerate() {
-        e = e.max(((layout.x_u[j] - it.x[j]) * it.zu[k] - mu).abs());
-    }
-    for (k, &sk) in layout.s_lower.iter().enumerate() {
-        e = e.max(((it.s[sk] - layout.s_l(sk)) * it.vl[k] - mu).abs());
-    }
-    for (k, &sk) in layout.s_upper.iter().enumerate() {
-        e = e.max(((layout.s_u(sk) - it.s[sk]) * it.vu[k] - mu).abs());
-    }
-    e
+    bound_pairs(layout, it).fold(0.0f64, |e, (d, z)| e.max((d * z - mu).abs()))
 }
 
 /// The scaling factors (s_d, s_c) of IPOPT's optimality error.
