@@ -364,21 +364,19 @@ pub fn solve_task_from(
                     * scale.min(1.0).powi(2),
                 ..options.clone()
             };
+            use crate::ocp::Scheme;
             use crate::solver::ipm::kkt::{AutoKkt, LuSolve, PivotingFallback, SparseLdl};
-            let linear = match (linear, task.scheme) {
-                (LinearSolver::Auto, crate::ocp::Scheme::HermiteSimpson) => LinearSolver::LuSolve,
-                (LinearSolver::Auto, _) => LinearSolver::SparseLdl,
-                (other, _) => *other,
-            };
-            match linear {
-                LinearSolver::SparseLdl | LinearSolver::Auto => {
+            match (linear, task.scheme) {
+                (LinearSolver::SparseLdl, _) | (LinearSolver::Auto, Scheme::ImplicitEuler) => {
                     solve_native::<SparseLdl>(&nlp, options, log)?
                 }
-                LinearSolver::PivotingFallback => {
+                (LinearSolver::LuSolve, _) | (LinearSolver::Auto, Scheme::HermiteSimpson) => {
+                    solve_native::<LuSolve>(&nlp, options, log)?
+                }
+                (LinearSolver::PivotingFallback, _) => {
                     solve_native::<PivotingFallback>(&nlp, options, log)?
                 }
-                LinearSolver::BlockLdl => solve_native::<AutoKkt>(&nlp, options, log)?,
-                LinearSolver::LuSolve => solve_native::<LuSolve>(&nlp, options, log)?,
+                (LinearSolver::BlockLdl, _) => solve_native::<AutoKkt>(&nlp, options, log)?,
             }
         }
         #[cfg(feature = "ipopt")]
