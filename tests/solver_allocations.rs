@@ -12,7 +12,7 @@ use std::sync::atomic::{AtomicUsize, Ordering::Relaxed};
 use hopper::app::pipeline::default_native_options;
 use hopper::ocp::{HopperNlp, tasks};
 use hopper::solver::SolveStatus;
-use hopper::solver::ipm::kkt::{KktSolver, LuSolve, SparseLdl};
+use hopper::solver::ipm::kkt::{BalancedLdl, KktSolver, LuSolve, SparseLdl};
 use hopper::solver::ipm::{IpmOptions, IpmSolver, IterationRecord, MuStrategy};
 
 /// `System` with a counter of allocation calls (reallocations included).
@@ -62,6 +62,7 @@ fn watched<K: KktSolver>(
     let nlp = HopperNlp::new(task).expect("a valid task");
     let options = IpmOptions {
         preallocate_restoration,
+        preallocate_fallback: preallocate_restoration,
         mu_strategy,
         ..default_native_options()
     };
@@ -113,6 +114,13 @@ fn no_heap_allocation_from_the_second_iteration_on() {
     let (marks, status, _) = watched::<SparseLdl>("back-flip-physical", true, MuStrategy::Adaptive);
     assert_eq!(status, SolveStatus::Converged);
     assert_eq!(grown(&marks), 0, "back-flip-physical, adaptive μ");
+    // `BalancedLdl` (the default under implicit Euler) factors its balanced copy into memory
+    // allocated with it.
+    for name in tasks::BUILTIN_TASKS {
+        let (marks, status, _) = watched::<BalancedLdl>(name, true, MuStrategy::Adaptive);
+        assert_eq!(status, SolveStatus::Converged, "{name}");
+        assert_eq!(grown(&marks), 0, "{name}, BalancedLdl");
+    }
     // The sparse LU of `LuSolve` reuses its numeric storage once the fill has settled (on
     // these tasks from the first factorization on).
     for name in ["back-flip-physical", "forward-hop-physical"] {

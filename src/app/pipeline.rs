@@ -160,6 +160,10 @@ pub enum LinearSolver {
     /// (accurate where the static regularization's refinement stalls, as on the
     /// Hermite–Simpson tasks; several times the time per iteration).
     LuSolve,
+    /// [`BalancedLdl`](crate::solver::ipm::kkt::BalancedLdl): `SparseLdl`, and the
+    /// directions of the matrices with a Hessian perturbation δ_w from a second `SparseLdl`
+    /// under Ruiz's equilibration (accurate where δ_w unbalances the one-pass scaling).
+    BalancedLdl,
 }
 
 /// Which NLP solver runs, with its options.
@@ -365,10 +369,13 @@ pub fn solve_task_from(
                 ..options.clone()
             };
             use crate::ocp::Scheme;
-            use crate::solver::ipm::kkt::{AutoKkt, LuSolve, PivotingFallback, SparseLdl};
+            use crate::solver::ipm::kkt::{
+                AutoKkt, BalancedLdl, LuSolve, PivotingFallback, SparseLdl,
+            };
             match (linear, task.scheme) {
-                (LinearSolver::SparseLdl, _) | (LinearSolver::Auto, Scheme::ImplicitEuler) => {
-                    solve_native::<SparseLdl>(&nlp, options, log)?
+                (LinearSolver::SparseLdl, _) => solve_native::<SparseLdl>(&nlp, options, log)?,
+                (LinearSolver::BalancedLdl, _) | (LinearSolver::Auto, Scheme::ImplicitEuler) => {
+                    solve_native::<BalancedLdl>(&nlp, options, log)?
                 }
                 (LinearSolver::LuSolve, _) | (LinearSolver::Auto, Scheme::HermiteSimpson) => {
                     solve_native::<LuSolve>(&nlp, options, log)?

@@ -51,6 +51,10 @@ pub enum LinearSolverChoice {
     /// whose physical tasks then take 112 / 23 / 25 / 127 iterations), at about 4× the time
     /// per iteration.
     LuSolve,
+    /// Sparse LDLᵀ, and the directions of the matrices the inertia correction perturbed
+    /// (δ_w > 0) from a second sparse LDLᵀ of the same matrix under Ruiz's equilibration
+    /// (the default under implicit Euler).
+    BalancedLdl,
 }
 
 impl From<LinearSolverChoice> for LinearSolver {
@@ -60,6 +64,7 @@ impl From<LinearSolverChoice> for LinearSolver {
             LinearSolverChoice::PivotingFallback => LinearSolver::PivotingFallback,
             LinearSolverChoice::BlockLdl => LinearSolver::BlockLdl,
             LinearSolverChoice::LuSolve => LinearSolver::LuSolve,
+            LinearSolverChoice::BalancedLdl => LinearSolver::BalancedLdl,
         }
     }
 }

@@ -171,6 +171,7 @@ impl<K: KktSolver> Iteration<K> {
             };
         }
         let values = self.asm.with_diagonal(&ws.diag_x, &ws.diag_c);
+        self.linear.set_hessian_perturbation(delta_w);
         match self.linear.factor(values) {
             Ok(i) => i,
             Err(_) => Inertia {

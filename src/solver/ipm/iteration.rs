@@ -133,6 +133,9 @@ impl<K: KktSolver> Iteration<K> {
         let asm = KktAssembly::new(&layout, nlp.stage_structure())?;
         let mut linear = K::new(&asm.pattern)?;
         linear.set_dual_regularization(options.static_dual_regularization);
+        if options.preallocate_fallback {
+            linear.prepare_fallback()?;
+        }
         let ws = Workspace::new(&layout, options.max_iter);
         Ok(Self {
             options,

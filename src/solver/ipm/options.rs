@@ -76,6 +76,13 @@ pub struct IpmOptions {
     /// problem that never needs it does not pay its memory). For repeated warm-started
     /// solves (model-predictive control).
     pub preallocate_restoration: bool,
+    /// Whether the KKT solver builds at once what it would otherwise build at its first
+    /// breakdown ([`KktSolver::prepare_fallback`](super::kkt::KktSolver::prepare_fallback):
+    /// the pivoting factorization of [`PivotingFallback`](super::kkt::PivotingFallback) and
+    /// of the solvers built on it), so that no iteration allocates (default false: a solve
+    /// that never breaks down does not pay its memory). For repeated warm-started solves,
+    /// with [`preallocate_restoration`](Self::preallocate_restoration).
+    pub preallocate_fallback: bool,
 }
 
 impl Default for IpmOptions {
@@ -103,6 +110,7 @@ impl Default for IpmOptions {
             static_dual_regularization: crate::solver::ipm::kkt::STATIC_DUAL_REGULARIZATION,
             restoration: true,
             preallocate_restoration: false,
+            preallocate_fallback: false,
         }
     }
 }

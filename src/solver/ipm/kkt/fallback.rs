@@ -19,7 +19,12 @@ use super::{BlockLdl, Inertia, KktError, KktPattern, KktSolver, SparseLdl};
 #[derive(Debug, Clone)]
 pub struct PivotingFallback {
     sparse: SparseLdl,
+    /// `BlockLdl`, analysed and allocated at the first breakdown of `SparseLdl`.
     block: Option<BlockLdl>,
+    /// The pattern, for that analysis (`None` once it is done or known impossible).
+    pending: Option<KktPattern>,
+    /// The dual regularization to give `BlockLdl` when it is built.
+    dual_regularization: Option<f64>,
     /// Whether the last factorization is `BlockLdl`'s.
     pivoted: bool,
     /// Factorizations so far that fell back to `BlockLdl`.
@@ -32,9 +37,28 @@ impl PivotingFallback {
         self.fallbacks
     }
 
-    /// Whether the pattern's stages allow the fallback (else this is `SparseLdl` alone).
+    /// Whether the fallback is available: the pattern has stages and, if `BlockLdl` has
+    /// been analysed already, they allowed it (else this is `SparseLdl` alone).
     pub fn can_pivot(&self) -> bool {
-        self.block.is_some()
+        self.block.is_some() || self.pending.is_some()
+    }
+
+    /// `BlockLdl`, analysed on the first call that needs it (`None` where the stages do
+    /// not allow it).
+    fn block(&mut self) -> Result<Option<&mut BlockLdl>, KktError> {
+        if let Some(pattern) = self.pending.take() {
+            match BlockLdl::new(&pattern) {
+                Ok(mut b) => {
+                    if let Some(delta) = self.dual_regularization {
+                        b.set_dual_regularization(delta);
+                    }
+                    self.block = Some(b);
+                }
+                Err(KktError::Analysis(_)) => {}
+                Err(e) => return Err(e),
+            }
+        }
+        Ok(self.block.as_mut())
     }
 
     /// Whether the last factorization is `BlockLdl`'s.
@@ -44,19 +68,21 @@ impl PivotingFallback {
 }
 
 impl KktSolver for PivotingFallback {
-    /// Both solvers' analyses; `BlockLdl` only where the pattern has valid stages.
+    /// `SparseLdl`'s analysis. `BlockLdl`'s (where the pattern has valid stages) waits for
+    /// the first matrix on which `SparseLdl` breaks down: many solves never need it, and
+    /// its analysis and memory cost more than `SparseLdl`'s (about three times the memory
+    /// at 19,200 knots). That first breakdown is then the one place after construction
+    /// where this solver allocates.
     ///
     /// # Errors
-    /// [`SparseLdl`]'s analysis errors, [`KktError::OutOfMemory`] from either.
+    /// [`SparseLdl`]'s analysis errors; [`KktError::OutOfMemory`] from `BlockLdl` at the
+    /// first breakdown.
     fn new(pattern: &KktPattern) -> Result<Self, KktError> {
-        let block = match BlockLdl::new(pattern) {
-            Ok(b) => Some(b),
-            Err(KktError::Analysis(_)) => None,
-            Err(e) => return Err(e),
-        };
         Ok(Self {
             sparse: SparseLdl::new(pattern)?,
-            block,
+            block: None,
+            pending: pattern.stages().is_some().then(|| pattern.clone()),
+            dual_regularization: None,
             pivoted: false,
             fallbacks: 0,
         })
@@ -68,11 +94,12 @@ impl KktSolver for PivotingFallback {
         if inertia.zero == 0 {
             return Ok(inertia);
         }
-        match self.block.as_mut() {
+        match self.block()? {
             Some(block) => {
+                let inertia = block.factor(values);
                 self.pivoted = true;
                 self.fallbacks += 1;
-                block.factor(values)
+                inertia
             }
             None => Ok(inertia),
         }
@@ -92,8 +119,13 @@ impl KktSolver for PivotingFallback {
         }
     }
 
+    fn prepare_fallback(&mut self) -> Result<(), KktError> {
+        self.block().map(|_| ())
+    }
+
     fn set_dual_regularization(&mut self, delta: f64) {
         self.sparse.set_dual_regularization(delta);
+        self.dual_regularization = Some(delta);
         if let Some(block) = self.block.as_mut() {
             block.set_dual_regularization(delta);
         }

@@ -246,6 +246,10 @@ impl KktSolver for LuSolve {
         self.inertia.set_dual_regularization(delta);
     }
 
+    fn prepare_fallback(&mut self) -> Result<(), KktError> {
+        self.inertia.prepare_fallback()
+    }
+
     fn set_refinement_shift(&mut self, shift: &[f64]) -> Result<(), KktError> {
         self.inertia.set_refinement_shift(shift)?;
         self.eq.set_shift(shift)

@@ -30,8 +30,11 @@
 //!   where `SparseLdl`'s fixed order meets a zero pivot.
 //! - [`lu_solve`]: [`LuSolve`], `PivotingFallback`'s inertia and the directions of a sparse
 //!   LU with partial pivoting (faer) of the unregularized matrix.
+//! - [`balanced`]: [`BalancedLdl`], `SparseLdl`'s inertia and directions, and the directions
+//!   of the matrices with a Hessian perturbation δ_w from a Ruiz-balanced `SparseLdl`.
 
 pub mod auto;
+pub mod balanced;
 pub mod block_ldl;
 pub mod faer_ldlt;
 pub mod fallback;
@@ -41,6 +44,7 @@ mod refine;
 pub mod sparse_ldl;
 
 pub use auto::AutoKkt;
+pub use balanced::BalancedLdl;
 pub use block_ldl::BlockLdl;
 pub use faer_ldlt::{FactorizationKind, FaerLdlt};
 pub use fallback::PivotingFallback;
@@ -155,4 +159,22 @@ pub trait KktSolver: Sized + std::fmt::Debug {
     /// # Errors
     /// [`KktError::Dimension`] if `shift` has the wrong length.
     fn set_refinement_shift(&mut self, shift: &[f64]) -> Result<(), KktError>;
+
+    /// Tells the solver the Hessian perturbation δ_w (≥ 0) that the inertia correction
+    /// added to the primal diagonal of the matrix of the next [`factor`](KktSolver::factor),
+    /// for solvers that choose how to solve by it. The default ignores it.
+    fn set_hessian_perturbation(&mut self, delta_w: f64) {
+        let _ = delta_w;
+    }
+
+    /// Builds now what the solver would otherwise build on demand, at the first matrix it
+    /// cannot factor by its first method (the pivoting factorization of
+    /// [`PivotingFallback`]), so that no later call allocates. The default has nothing to
+    /// build.
+    ///
+    /// # Errors
+    /// [`KktError::OutOfMemory`] (or an analysis error) from what it builds.
+    fn prepare_fallback(&mut self) -> Result<(), KktError> {
+        Ok(())
+    }
 }

@@ -216,7 +216,25 @@ pub(crate) struct Equilibrated {
     /// Work vector of [`set_shift`](Self::set_shift).
     shift_scaled: Vec<f64>,
     refinement: Refinement,
+    /// How S is computed.
+    mode: Equilibration,
 }
+
+/// How [`Equilibrated`] computes its symmetric scaling S.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Equilibration {
+    /// One pass: `S = diag(1/√max_j |K_ij|)`.
+    OnePass,
+    /// Ruiz's iteration from the one-pass scaling: `S ← S/√(max_j |(S K S)_ij|)` until
+    /// every row maximum of `S K S` lies within [`RUIZ_TOLERANCE`] of 1 (at most
+    /// [`RUIZ_MAX_PASSES`] passes).
+    Ruiz,
+}
+
+/// Ruiz's iteration stops once every row maximum of `S K S` is within this of 1.
+pub(crate) const RUIZ_TOLERANCE: f64 = 0.1;
+/// Ruiz's iteration stops after this many passes.
+pub(crate) const RUIZ_MAX_PASSES: usize = 10;
 
 impl Equilibrated {
     pub fn new(dim: usize) -> Self {
@@ -224,6 +242,15 @@ impl Equilibrated {
             scale: vec![1.0; dim],
             shift_scaled: vec![0.0; dim],
             refinement: Refinement::new(dim),
+            mode: Equilibration::OnePass,
+        }
+    }
+
+    /// The same with the equilibration `mode`.
+    pub fn with_mode(dim: usize, mode: Equilibration) -> Self {
+        Self {
+            mode,
+            ..Self::new(dim)
         }
     }
 
@@ -251,6 +278,25 @@ impl Equilibrated {
             } else {
                 1.0
             };
+        }
+        if self.mode == Equilibration::Ruiz {
+            for _ in 0..RUIZ_MAX_PASSES {
+                let scale = &self.scale;
+                fold_row_max(pattern, row_max_buf, |p, i, j| {
+                    values[p] * scale[i] * scale[j]
+                });
+                let balanced = row_max_buf
+                    .iter()
+                    .all(|&r| r == 0.0 || !r.is_finite() || (r - 1.0).abs() <= RUIZ_TOLERANCE);
+                if balanced {
+                    break;
+                }
+                for (s, &r) in self.scale.iter_mut().zip(row_max_buf.iter()) {
+                    if r > 0.0 && r.is_finite() {
+                        *s /= r.sqrt();
+                    }
+                }
+            }
         }
         Ok(())
     }

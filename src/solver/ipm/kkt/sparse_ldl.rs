@@ -16,7 +16,9 @@ use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::sparse::SymbolicSparseColMatRef;
 use faer::sparse::linalg::amd;
 
-use super::refine::{Equilibrated, count_pivot, set_dual_entries, static_regularization};
+use super::refine::{
+    Equilibrated, Equilibration, count_pivot, set_dual_entries, static_regularization,
+};
 use super::{Inertia, KktError, KktPattern, KktSolver};
 
 /// The numeric factor and what its substitutions need.
@@ -62,6 +64,11 @@ pub struct SparseLdl {
     eq: Equilibrated,
     max_abs: f64,
     factored: bool,
+    /// Whether a pivot that counts as zero is replaced by its row's static regularization
+    /// (and the factorization goes on) instead of ending the factorization.
+    static_pivots: bool,
+    /// Pivots so replaced in the last factorization.
+    replaced: usize,
 }
 
 impl SparseLdl {
@@ -77,6 +84,27 @@ impl SparseLdl {
             .flat_map(|k| self.f.r_ptr[k]..self.f.r_ptr[k + 1])
             .map(|q| self.r_pos[q] - self.f.l_ptr[self.f.r_col[q]] + 1)
             .sum()
+    }
+
+    /// The same with Ruiz's equilibration ([`Equilibration::Ruiz`]) and static pivots: a
+    /// pivot that counts as zero is replaced by its row's static regularization and the
+    /// factorization goes on (refinement removes the replacement from the solutions where
+    /// it converges). For accurate solves of matrices whose inertia is known from
+    /// elsewhere; the inertia it reports counts the replaced pivots by their new signs.
+    ///
+    /// # Errors
+    /// As [`KktSolver::new`].
+    pub fn balanced(pattern: &KktPattern) -> Result<Self, KktError> {
+        let mut s = Self::new(pattern)?;
+        s.eq = Equilibrated::with_mode(pattern.dim(), Equilibration::Ruiz);
+        s.static_pivots = true;
+        Ok(s)
+    }
+
+    /// Pivots of the last factorization replaced by the static regularization (see
+    /// [`balanced`](Self::balanced)).
+    pub fn replaced_pivots(&self) -> usize {
+        self.replaced
     }
 
     /// The pivots `D` of the last factorization in factor order.
@@ -272,6 +300,8 @@ impl KktSolver for SparseLdl {
             eq: Equilibrated::new(n),
             max_abs: 0.0,
             factored: false,
+            static_pivots: false,
+            replaced: 0,
         })
     }
 
@@ -311,6 +341,8 @@ impl KktSolver for SparseLdl {
         let mut inertia = Inertia::default();
         let dual = self.pattern.dual_rows();
         let mut ok = true;
+        let mut replaced = 0usize;
+        let static_pivots = self.static_pivots;
         for k in 0..n {
             // Scatter column k of the permuted upper triangle.
             for p in a_ptr[k]..a_ptr[k + 1] {
@@ -332,8 +364,16 @@ impl KktSolver for SparseLdl {
                 row_val[q] = lkj;
                 dk -= lkj * yj;
             }
-            d[k] = dk;
             let original = fwd[k];
+            if static_pivots && dk.is_finite() {
+                let mut probe = Inertia::default();
+                count_pivot(&mut probe, dk, dual[original], row_max[original]);
+                if probe.zero > 0 && reg[k] != 0.0 {
+                    dk = reg[k];
+                    replaced += 1;
+                }
+            }
+            d[k] = dk;
             count_pivot(&mut inertia, dk, dual[original], row_max[original]);
             if dk == 0.0 || !dk.is_finite() {
                 // Cannot continue; report what is left as zero.
@@ -343,6 +383,7 @@ impl KktSolver for SparseLdl {
                 break;
             }
         }
+        self.replaced = replaced;
         self.factored = ok && inertia.zero == 0;
         Ok(inertia)
     }

@@ -1,0 +1,181 @@
+//! [`BalancedLdl`]: [`PivotingFallback`]'s factorization and inertia, and the directions of
+//! the matrices with a Hessian perturbation δ_w from a [`SparseLdl`] of the same matrix under
+//! Ruiz's equilibration.
+//!
+//! [`SparseLdl`] factors `S K S` with the one-pass scaling `S = diag(1/√max_j |K_ij|)`. When
+//! the inertia correction adds a large δ_w (10² and more on the flips, up to 10¹⁴ from bad
+//! starts), that δ_w sets the scale of every primal row, the entries coupling those rows to
+//! the constraints shrink by 1/√δ_w, and the static regularization of the constraint rows
+//! is no longer small against their Schur complement. Iterative refinement then still
+//! meets its normwise test (a median residual ratio of 2.5·10⁻¹⁶ over the reference back
+//! flip's solves) but the direction is not Newton's: at the back flip's 4th iterate
+//! (δ_w = 10^1.9) it has ‖Δx‖∞ = 2.76 where the exact direction (a pivoted LU of the same
+//! matrix) has 0.481. From perturbed starts such directions make the flips wander with
+//! δ_w at 10¹⁴ until the iteration limit.
+//!
+//! Ruiz's iteration (`S ← S/√(max_j |(S K S)_ij|)` until every row maximum is within 0.1
+//! of 1) balances the constraint rows against the perturbed primal rows, and the balanced
+//! factorization's directions agree with the pivoted LU's to every printed digit on the
+//! back flip. It is used where it helps and not elsewhere:
+//! - the inertia, which decides δ_w and δ_c, always comes from [`PivotingFallback`]: the
+//!   one-pass `SparseLdl`, and `BlockLdl`'s Bunch–Kaufman pivoting on the matrices where
+//!   that breaks down. With Ruiz's scaling the static regularization moves near-zero
+//!   eigenvalues across zero (at 19,200 knots the balanced factorization reports one
+//!   negative eigenvalue more than the one-pass one at δ_w = 0, and δ_w then ratchets up
+//!   to 10³·⁸); without the pivoting fallback the pure-dynamics task converges from 192 of
+//!   200 perturbed starts instead of 199;
+//! - a matrix factored with δ_w = 0 is solved by the inertia's factorization as before
+//!   (the fine grids, whose directions the balanced factorization does not improve, never
+//!   need δ_w in the default path);
+//! - a matrix factored with δ_w > 0 is factored once more, balanced, at its first solve
+//!   (not for the inertia correction's attempts that fail), with static pivots: a pivot
+//!   that counts as zero is replaced by its row's static regularization, which refinement
+//!   removes. Where the balanced factorization breaks down anyway (a non-finite pivot),
+//!   the inertia's factorization solves.
+//!
+//! Memory: both `SparseLdl` factorizations and a copy of the matrix's values are allocated
+//! in [`KktSolver::new`]; the fallback's `BlockLdl` at the first breakdown (or at
+//! [`KktSolver::prepare_fallback`]).
+
+use super::{Inertia, KktError, KktPattern, KktSolver, PivotingFallback, SparseLdl};
+
+/// The state of the balanced factorization of the last factored matrix.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Balanced {
+    /// Not wanted (δ_w = 0) or not factored (the matrix was singular).
+    Unused,
+    /// Wanted, to be factored at the first solve.
+    Pending,
+    /// Factored and solving.
+    Ready,
+    /// Its factorization broke down; the one-pass factorization solves.
+    Failed,
+}
+
+/// [`PivotingFallback`]'s inertia and solves, with the Ruiz-balanced solves of the matrices
+/// that carry a Hessian perturbation (see the [module documentation](self)).
+#[derive(Debug, Clone)]
+pub struct BalancedLdl {
+    one_pass: PivotingFallback,
+    balanced: SparseLdl,
+    /// The values of the last factored matrix (for the lazy balanced factorization).
+    values: Vec<f64>,
+    /// δ_w of the next factorization ([`KktSolver::set_hessian_perturbation`]).
+    delta_w: f64,
+    state: Balanced,
+    /// The refinement shift of the current matrix, re-applied after the lazy factorization.
+    shift: Vec<f64>,
+    shifted: bool,
+    /// Solves by the balanced factorization so far, and balanced factorizations that
+    /// broke down.
+    balanced_solves: usize,
+    balanced_failures: usize,
+}
+
+impl BalancedLdl {
+    /// Solves so far that the balanced factorization made.
+    pub fn balanced_solves(&self) -> usize {
+        self.balanced_solves
+    }
+
+    /// Balanced factorizations so far that broke down (their matrices were solved by the
+    /// inertia's factorization).
+    pub fn balanced_failures(&self) -> usize {
+        self.balanced_failures
+    }
+
+    /// Whether the solves of the current matrix go through the balanced factorization
+    /// (factoring it if that is still to be done).
+    fn use_balanced(&mut self) -> bool {
+        if self.state == Balanced::Pending {
+            self.state = match self.balanced.factor(&self.values) {
+                Ok(inertia) if inertia.zero == 0 => Balanced::Ready,
+                _ => {
+                    self.balanced_failures += 1;
+                    Balanced::Failed
+                }
+            };
+            if self.state == Balanced::Ready && self.shifted {
+                // Same dimension as the one the one-pass factorization accepted.
+                if self.balanced.set_refinement_shift(&self.shift).is_err() {
+                    self.state = Balanced::Failed;
+                }
+            }
+        }
+        self.state == Balanced::Ready
+    }
+}
+
+impl KktSolver for BalancedLdl {
+    /// [`PivotingFallback`]'s analysis and the balanced `SparseLdl`'s (the same AMD order).
+    ///
+    /// # Errors
+    /// [`SparseLdl`]'s analysis errors.
+    fn new(pattern: &KktPattern) -> Result<Self, KktError> {
+        Ok(Self {
+            one_pass: PivotingFallback::new(pattern)?,
+            balanced: SparseLdl::balanced(pattern)?,
+            values: vec![0.0; pattern.nnz()],
+            delta_w: 0.0,
+            state: Balanced::Unused,
+            shift: vec![0.0; pattern.dim()],
+            shifted: false,
+            balanced_solves: 0,
+            balanced_failures: 0,
+        })
+    }
+
+    /// [`PivotingFallback`]'s factorization and inertia; with δ_w > 0 the balanced
+    /// factorization of the same matrix follows at the first solve.
+    fn factor(&mut self, values: &[f64]) -> Result<Inertia, KktError> {
+        let inertia = self.one_pass.factor(values)?;
+        self.shifted = false;
+        self.state = if self.delta_w > 0.0 && inertia.zero == 0 {
+            self.values.copy_from_slice(values);
+            Balanced::Pending
+        } else {
+            Balanced::Unused
+        };
+        Ok(inertia)
+    }
+
+    fn solve(&mut self, rhs: &mut [f64]) -> Result<f64, KktError> {
+        if self.use_balanced() {
+            self.balanced_solves += 1;
+            self.balanced.solve(rhs)
+        } else {
+            self.one_pass.solve(rhs)
+        }
+    }
+
+    fn refinement_steps(&self) -> usize {
+        if self.state == Balanced::Ready {
+            self.balanced.refinement_steps()
+        } else {
+            self.one_pass.refinement_steps()
+        }
+    }
+
+    fn set_dual_regularization(&mut self, delta: f64) {
+        self.one_pass.set_dual_regularization(delta);
+        self.balanced.set_dual_regularization(delta);
+    }
+
+    fn set_refinement_shift(&mut self, shift: &[f64]) -> Result<(), KktError> {
+        self.one_pass.set_refinement_shift(shift)?;
+        self.shift.copy_from_slice(shift);
+        self.shifted = shift.iter().any(|&v| v != 0.0);
+        if self.state == Balanced::Ready {
+            self.balanced.set_refinement_shift(shift)?;
+        }
+        Ok(())
+    }
+
+    fn set_hessian_perturbation(&mut self, delta_w: f64) {
+        self.delta_w = delta_w;
+    }
+
+    fn prepare_fallback(&mut self) -> Result<(), KktError> {
+        self.one_pass.prepare_fallback()
+    }
+}

@@ -1,0 +1,114 @@
+//! `BalancedLdl`: `PivotingFallback`'s inertia always, its solves of the matrices without a
+//! Hessian perturbation (bit for bit), and on the matrices with one the Ruiz-balanced
+//! factorization's solves, which agree with the pivoted LU's where the one-pass scaling's
+//! do not.
+
+#[path = "kkt_common/hopper_kkt.rs"]
+mod hopper_kkt;
+
+use hopper::ocp::Scheme;
+use hopper::solver::ipm::kkt::{BalancedLdl, KktSolver, LuSolve, PivotingFallback};
+use hopper_kkt::{Kkt, kkt_at_initial_point, task_names, task_nlp};
+
+/// A right-hand side with entries of both signs and of the size of a residual.
+fn rhs(dim: usize) -> Vec<f64> {
+    (0..dim)
+        .map(|i| ((i * 37 % 101) as f64) / 50.0 - 1.0)
+        .collect()
+}
+
+/// The solutions of `kkt` by `BalancedLdl` (told `delta_w`) and by `PivotingFallback` (the
+/// one-pass `SparseLdl` on these matrices), after checking that both count the same
+/// inertia.
+fn solve_both(kkt: &Kkt, delta_w: f64) -> (BalancedLdl, Vec<f64>, Vec<f64>) {
+    let mut balanced = BalancedLdl::new(&kkt.pattern).expect("analysis");
+    let mut sparse = PivotingFallback::new(&kkt.pattern).expect("analysis");
+    balanced.set_hessian_perturbation(delta_w);
+    let ib = balanced.factor(&kkt.values).expect("length");
+    let is = sparse.factor(&kkt.values).expect("length");
+    assert_eq!(ib, is, "the inertia is PivotingFallback's");
+    let b = rhs(kkt.pattern.dim());
+    let (mut xb, mut xs) = (b.clone(), b);
+    balanced.solve(&mut xb).expect("factored");
+    sparse.solve(&mut xs).expect("factored");
+    (balanced, xb, xs)
+}
+
+/// Largest difference relative to the largest entry of `reference`.
+fn relative_error(x: &[f64], reference: &[f64]) -> f64 {
+    let scale = reference.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+    x.iter()
+        .zip(reference)
+        .fold(0.0f64, |a, (u, v)| a.max((u - v).abs()))
+        / scale
+}
+
+#[test]
+fn without_a_hessian_perturbation_it_is_the_pivoting_fallback() {
+    for name in task_names() {
+        let kkt = kkt_at_initial_point(&task_nlp(name, Scheme::ImplicitEuler), 0.0, 1e-8);
+        let (balanced, xb, xs) = solve_both(&kkt, 0.0);
+        assert_eq!(xb, xs, "{name}");
+        assert_eq!(balanced.balanced_solves(), 0, "{name}");
+    }
+}
+
+#[test]
+fn with_a_large_hessian_perturbation_it_solves_as_the_pivoted_lu() {
+    // The back flip's KKT matrix at its initial point with δ_w = 10⁴ (the size δ_w reaches
+    // from perturbed starts): the primal rows' one-pass scale is set by δ_w.
+    let nlp = task_nlp("back-flip", Scheme::ImplicitEuler);
+    let delta_w = 1e4;
+    let kkt = kkt_at_initial_point(&nlp, delta_w, 0.0);
+    let (balanced, xb, xs) = solve_both(&kkt, delta_w);
+    assert_eq!(balanced.balanced_solves(), 1);
+    assert_eq!(balanced.balanced_failures(), 0);
+    let mut lu = LuSolve::new(&kkt.pattern).expect("analysis");
+    lu.factor(&kkt.values).expect("length");
+    let mut xl = rhs(kkt.pattern.dim());
+    lu.solve(&mut xl).expect("factored");
+    // Measured: 1.3e-7 balanced, 0.96 one-pass (the case is one where it matters).
+    let (eb, es) = (relative_error(&xb, &xl), relative_error(&xs, &xl));
+    assert!(
+        eb <= 1e-6,
+        "balanced: relative error {eb:e} (one-pass {es:e})"
+    );
+    assert!(es >= 1e-2, "one-pass: relative error {es:e}");
+}
+
+#[test]
+fn a_refinement_shift_set_before_the_lazy_factorization_holds() {
+    // The inertia correction sets the shift (δ_c kept out of the direction) between the
+    // factorization and the first solve, which is when the balanced factorization is made:
+    // the solve must be the same as with the shift set after that factorization.
+    let nlp = task_nlp("front-flip", Scheme::ImplicitEuler);
+    let (delta_w, delta_c) = (1e2, 1e-6);
+    let kkt = kkt_at_initial_point(&nlp, delta_w, delta_c);
+    let shift: Vec<f64> = (0..kkt.pattern.dim())
+        .map(|i| if i >= kkt.n { delta_c } else { 0.0 })
+        .collect();
+    let b = rhs(kkt.pattern.dim());
+    let solve = |shift_first: bool, shift: &[f64]| {
+        let mut balanced = BalancedLdl::new(&kkt.pattern).expect("analysis");
+        balanced.set_hessian_perturbation(delta_w);
+        balanced.factor(&kkt.values).expect("length");
+        if shift_first {
+            balanced.set_refinement_shift(shift).expect("length");
+        } else {
+            let mut first = b.clone();
+            balanced.solve(&mut first).expect("factored");
+            balanced.set_refinement_shift(shift).expect("length");
+        }
+        let mut x = b.clone();
+        balanced.solve(&mut x).expect("factored");
+        assert_eq!(balanced.balanced_solves(), if shift_first { 1 } else { 2 });
+        x
+    };
+    let before = solve(true, &shift);
+    assert_eq!(before, solve(false, &shift));
+    assert_ne!(
+        before,
+        solve(true, &vec![0.0; shift.len()]),
+        "the shift matters"
+    );
+}
