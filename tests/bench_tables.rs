@@ -38,6 +38,7 @@ fn report() -> BenchReport {
         solvers: vec!["native-ipm".into(), "ipopt".into()],
         repeat: 3,
         max_iter: None,
+        linear_solver: "auto".into(),
         tasks: vec![
             TaskBench {
                 task: "vertical-hop".into(),

@@ -117,6 +117,7 @@ fn json_report_has_the_documented_shape() {
     assert!(count(&json, "available_parallelism") >= 1);
     assert_eq!(count(&json, "repeat"), 2);
     assert!(json["max_iter"].is_null());
+    assert_eq!(json["linear_solver"], "auto");
     let names: Vec<&str> = json["solvers"]
         .as_array()
         .expect("solvers is a list")

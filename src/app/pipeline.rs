@@ -141,12 +141,15 @@ pub fn default_ipopt_options() -> crate::solver::ipopt::IpoptOptions {
 pub enum LinearSolver {
     /// By the task's transcription (the default): [`LuSolve`](Self::LuSolve) under
     /// Hermite–Simpson, whose nearly dependent foot-pin rows stall the regularized
-    /// factorizations' refinement, and [`SparseLdl`](Self::SparseLdl) under implicit Euler,
-    /// where it is exact enough and about 3× faster.
+    /// factorizations' refinement, and [`BalancedLdl`](Self::BalancedLdl) under implicit
+    /// Euler, where it is accurate enough at a third of the LU's cost per iteration and
+    /// with linear memory (the paper tasks converge from ≥ 99% of perturbed starts with it,
+    /// from 96.5–98.5% with `SparseLdl`; README, Performance).
     #[default]
     Auto,
     /// [`SparseLdl`](crate::solver::ipm::kkt::SparseLdl): sparse LDLᵀ in a fixed AMD order,
-    /// no pivoting (the fastest per iteration).
+    /// no pivoting (the fastest per iteration; the implicit-Euler default before
+    /// `BalancedLdl`).
     SparseLdl,
     /// [`PivotingFallback`](crate::solver::ipm::kkt::PivotingFallback): `SparseLdl`, and the
     /// stage-wise Bunch–Kaufman pivoting of `BlockLdl` on the matrices where it breaks down.
@@ -164,6 +167,20 @@ pub enum LinearSolver {
     /// directions of the matrices with a Hessian perturbation δ_w from a second `SparseLdl`
     /// under Ruiz's equilibration (accurate where δ_w unbalances the one-pass scaling).
     BalancedLdl,
+}
+
+impl LinearSolver {
+    /// The name `--linear-solver` takes (`auto` for [`Auto`](Self::Auto)).
+    pub fn name(self) -> &'static str {
+        match self {
+            LinearSolver::Auto => "auto",
+            LinearSolver::SparseLdl => "sparse-ldl",
+            LinearSolver::PivotingFallback => "pivoting-fallback",
+            LinearSolver::BlockLdl => "block-ldl",
+            LinearSolver::LuSolve => "lu-solve",
+            LinearSolver::BalancedLdl => "balanced-ldl",
+        }
+    }
 }
 
 /// Which NLP solver runs, with its options.

@@ -66,6 +66,10 @@ pub struct BenchArgs {
     /// Iteration limit of every solve [default: each solver's own, 3000].
     #[arg(long, value_name = "N")]
     pub max_iter: Option<usize>,
+    /// The native solver's KKT linear solver [default: by the transcription, as `hopper
+    /// solve`].
+    #[arg(long, value_enum, value_name = "SOLVER")]
+    pub linear_solver: Option<super::solve::LinearSolverChoice>,
     /// Physical-leg options (PROBLEM.md §6) of the timing-table tasks.
     #[command(flatten)]
     pub physics: super::physics::PhysicsArgs,
@@ -128,6 +132,7 @@ impl BenchArgs {
                 repeat: self.scaling_repeat,
             }),
             max_iter: self.max_iter,
+            linear_solver: self.linear_solver.map(Into::into).unwrap_or_default(),
         };
         config.validate()?;
         Ok(config)

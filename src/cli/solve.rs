@@ -35,8 +35,8 @@ pub enum MuChoice {
 /// The native solver's KKT linear solver.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum LinearSolverChoice {
-    /// Sparse LDLᵀ in a fixed fill-reducing order, no pivoting (the default under implicit
-    /// Euler; fastest per iteration).
+    /// Sparse LDLᵀ in a fixed fill-reducing order, no pivoting (fastest per iteration; its
+    /// directions are inexact where the inertia correction adds a large δ_w).
     SparseLdl,
     /// Sparse LDLᵀ, and a stage-wise factorization with Bunch–Kaufman pivoting on the
     /// matrices where the fixed order breaks down (on the Hermite–Simpson physical tasks it
@@ -51,9 +51,10 @@ pub enum LinearSolverChoice {
     /// whose physical tasks then take 112 / 23 / 25 / 127 iterations), at about 4× the time
     /// per iteration.
     LuSolve,
-    /// Sparse LDLᵀ, and the directions of the matrices the inertia correction perturbed
-    /// (δ_w > 0) from a second sparse LDLᵀ of the same matrix under Ruiz's equilibration
-    /// (the default under implicit Euler).
+    /// `pivoting-fallback`, and the directions of the matrices the inertia correction
+    /// perturbed (δ_w > 0) from a second sparse LDLᵀ of the same matrix under Ruiz's
+    /// equilibration (the default under implicit Euler: the paper tasks then converge from
+    /// ≥ 99% of perturbed starts).
     BalancedLdl,
 }
 
@@ -122,7 +123,7 @@ pub struct SolveArgs {
     #[arg(long, value_enum, default_value_t = MuChoice::Adaptive)]
     pub mu_strategy: MuChoice,
     /// KKT linear solver of the native solver [default: by the task's transcription:
-    /// lu-solve under Hermite–Simpson, sparse-ldl under implicit Euler] (with `--solver
+    /// lu-solve under Hermite–Simpson, balanced-ldl under implicit Euler] (with `--solver
     /// ipopt` use `--ipopt-option linear_solver=NAME`).
     #[arg(long, value_enum)]
     pub linear_solver: Option<LinearSolverChoice>,

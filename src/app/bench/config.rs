@@ -1,7 +1,7 @@
 //! What a benchmark run measures: the tasks, the solvers, the repetitions and the scaling
 //! study, and why a configuration or a run can fail.
 
-use crate::app::pipeline::{Backend, SolveError};
+use crate::app::pipeline::{Backend, LinearSolver, SolveError};
 use crate::ocp::Task;
 
 /// An NLP backend that the benchmark can run, with its default options.
@@ -26,20 +26,23 @@ impl Solver {
 
     /// The backend's name as in solution files (`native-ipm`, `ipopt`).
     pub fn name(self) -> &'static str {
-        self.backend(None).name()
+        self.backend(None, LinearSolver::default()).name()
     }
 
     /// The backend with the options `hopper solve` uses by default (IPOPT silent), except
-    /// the iteration limit
-    /// where `max_iter` is given.
-    pub fn backend(self, max_iter: Option<usize>) -> Backend {
+    /// the iteration limit where `max_iter` is given and the native solver's KKT solver
+    /// `linear` (IPOPT ignores it).
+    pub fn backend(self, max_iter: Option<usize>, linear: LinearSolver) -> Backend {
         match self {
             Solver::Native => {
                 let defaults = crate::app::pipeline::default_native_options();
-                Backend::native(crate::solver::ipm::IpmOptions {
-                    max_iter: max_iter.unwrap_or(defaults.max_iter),
-                    ..defaults
-                })
+                Backend::Native(
+                    crate::solver::ipm::IpmOptions {
+                        max_iter: max_iter.unwrap_or(defaults.max_iter),
+                        ..defaults
+                    },
+                    linear,
+                )
             }
             #[cfg(feature = "ipopt")]
             Solver::Ipopt => {
@@ -90,6 +93,8 @@ pub struct BenchConfig {
     pub scaling: Option<ScalingConfig>,
     /// Iteration limit of every solve; `None` keeps each solver's default (3000).
     pub max_iter: Option<usize>,
+    /// The native solver's KKT solver (default: by the task's transcription).
+    pub linear_solver: LinearSolver,
 }
 
 impl BenchConfig {

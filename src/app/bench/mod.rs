@@ -19,6 +19,7 @@
 //!     repeat: 5,
 //!     scaling: Some(ScalingConfig::default()),
 //!     max_iter: None,
+//!     linear_solver: Default::default(),
 //! };
 //! let report = run(&config, None, &mut |line| eprintln!("{line}"))?;
 //! println!("{report}");
@@ -36,6 +37,7 @@
 //!   "solvers": ["native-ipm", "ipopt"],
 //!   "repeat": 20,
 //!   "max_iter": null,
+//!   "linear_solver": "auto",
 //!   "tasks": [
 //!     {"task": "vertical-hop", "knots": 75, "actuation": "seed",
 //!      "options": {"unilateral": false, "friction": null, "foot_clearance": false,
@@ -115,7 +117,7 @@ pub fn run(
             solvers.push(
                 measure(
                     task,
-                    solver.backend(config.max_iter),
+                    solver.backend(config.max_iter, config.linear_solver),
                     config.repeat,
                     false,
                     None,
@@ -149,6 +151,7 @@ pub fn run(
             .collect(),
         repeat: config.repeat,
         max_iter: config.max_iter,
+        linear_solver: config.linear_solver.name().to_string(),
         tasks,
         scaling,
     })
@@ -178,7 +181,7 @@ fn run_scaling(
                 scaling.repeat,
                 solver.name()
             ));
-            let backend = solver.backend(config.max_iter);
+            let backend = solver.backend(config.max_iter, config.linear_solver);
             let (timing, memory) = measure(&task, backend, scaling.repeat, true, heap)?;
             let (peak_heap_bytes, peak_rss_delta_bytes) = memory.unwrap_or((None, None));
             solvers.push(ScalingRun {

@@ -142,6 +142,8 @@ pub struct BenchReport {
     pub repeat: usize,
     /// Iteration limit of every solve; `None`: each solver's default (3000).
     pub max_iter: Option<usize>,
+    /// The native solver's KKT solver (`auto`: by the task's transcription).
+    pub linear_solver: String,
     /// The timing table, one entry per task.
     pub tasks: Vec<TaskBench>,
     /// The scaling study, `None` if it was not run.

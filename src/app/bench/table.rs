@@ -222,9 +222,10 @@ impl std::fmt::Display for BenchReport {
         }
         writeln!(
             f,
-            "{} hardware threads available; solvers: {}",
+            "{} hardware threads available; solvers: {}; native linear solver: {}",
             self.available_parallelism,
-            self.solvers.join(", ")
+            self.solvers.join(", "),
+            self.linear_solver
         )?;
         if !self.tasks.is_empty() {
             writeln!(f)?;

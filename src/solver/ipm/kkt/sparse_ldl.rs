@@ -86,10 +86,11 @@ impl SparseLdl {
             .sum()
     }
 
-    /// The same with Ruiz's equilibration ([`Equilibration::Ruiz`]) and static pivots: a
-    /// pivot that counts as zero is replaced by its row's static regularization and the
-    /// factorization goes on (refinement removes the replacement from the solutions where
-    /// it converges). For accurate solves of matrices whose inertia is known from
+    /// The same with Ruiz's equilibration (`S ← S/√(max_j |(S K S)_ij|)` from the one-pass
+    /// scaling until every row maximum is within 0.1 of 1, at most 10 passes) and static
+    /// pivots: a pivot that counts as zero is replaced by its row's static regularization
+    /// and the factorization goes on (refinement removes the replacement from the solutions
+    /// where it converges). For accurate solves of matrices whose inertia is known from
     /// elsewhere; the inertia it reports counts the replaced pivots by their new signs.
     ///
     /// # Errors
