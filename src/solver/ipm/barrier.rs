@@ -94,7 +94,8 @@ impl<K: KktSolver> Iteration<K> {
         if self.ws.it.bound_count() == 0 {
             // No complementarity to balance: IPOPT sets μ to its minimum here; the monotone
             // rule's filter resets make the bound-free flips more robust from perturbed
-            // starts (97/100 and 98/100 against 94/100 and 96/100 with μ at its minimum).
+            // starts (measured with `SparseLdl`: 97/100 and 98/100 against 94/100 and
+            // 96/100 with μ at its minimum).
             self.monotone_mu_update(st, err);
             return false;
         }

@@ -283,8 +283,8 @@ impl<K: KktSolver> RestorationPhase for Restoration<K> {
         // The ℓ1 problem follows the barrier strategy the iteration runs: for a problem
         // without bounds the adaptive update is the monotone rule (the `barrier` module), and
         // so it is in its restoration problem too (whose p and n have bounds). Measured on
-        // the bound-free back flip from perturbed starts: 97/100 so, 93/100 with the
-        // adaptive update inside the restoration.
+        // the bound-free back flip from perturbed starts (with `SparseLdl`): 97/100 so,
+        // 93/100 with the adaptive update inside the restoration.
         if entry.it.bound_count() == 0 {
             inner_opts.mu_strategy = MuStrategy::Monotone;
         }
