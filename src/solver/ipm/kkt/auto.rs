@@ -6,6 +6,8 @@ use super::{BlockLdl, Inertia, KktError, KktPattern, KktSolver, SparseLdl};
 /// A [`KktSolver`] that picks its factorization from the pattern: [`BlockLdl`] when the
 /// pattern has stages ([`KktPattern::with_stages`]) and every entry couples stages at most
 /// one apart, [`SparseLdl`] otherwise (keeping why `BlockLdl` refused).
+// One per solve, never in a collection: the size difference of the variants costs nothing.
+#[allow(clippy::large_enum_variant)]
 #[derive(Debug, Clone)]
 pub enum AutoKkt {
     /// The pattern is block tridiagonal over its stages.

@@ -33,8 +33,8 @@
 //!   removes. Where the balanced factorization breaks down anyway (a non-finite pivot),
 //!   the inertia's factorization solves.
 //!
-//! Memory: both `SparseLdl` factorizations and a copy of the matrix's values are allocated
-//! in [`KktSolver::new`]; the fallback's `BlockLdl` at the first breakdown (or at
+//! Memory: both `SparseLdl` factorizations (one symbolic analysis, two numeric factors) and
+//! a copy of the matrix's values are allocated in [`KktSolver::new`]; the fallback's `BlockLdl` at the first breakdown (or at
 //! [`KktSolver::prepare_fallback`]).
 
 use super::{Inertia, KktError, KktPattern, KktSolver, PivotingFallback, SparseLdl};
@@ -107,14 +107,17 @@ impl BalancedLdl {
 }
 
 impl KktSolver for BalancedLdl {
-    /// [`PivotingFallback`]'s analysis and the balanced `SparseLdl`'s (the same AMD order).
+    /// [`PivotingFallback`]'s analysis; the balanced `SparseLdl` shares its `SparseLdl`'s
+    /// symbolic factorization.
     ///
     /// # Errors
     /// [`SparseLdl`]'s analysis errors.
     fn new(pattern: &KktPattern) -> Result<Self, KktError> {
+        let one_pass = PivotingFallback::new(pattern)?;
+        let balanced = SparseLdl::balanced_sharing(one_pass.sparse_ldl());
         Ok(Self {
-            one_pass: PivotingFallback::new(pattern)?,
-            balanced: SparseLdl::balanced(pattern)?,
+            one_pass,
+            balanced,
             values: vec![0.0; pattern.nnz()],
             delta_w: 0.0,
             state: Balanced::Unused,

@@ -21,8 +21,8 @@ pub struct PivotingFallback {
     sparse: SparseLdl,
     /// `BlockLdl`, analysed and allocated at the first breakdown of `SparseLdl`.
     block: Option<BlockLdl>,
-    /// The pattern, for that analysis (`None` once it is done or known impossible).
-    pending: Option<KktPattern>,
+    /// Whether that analysis is still to be tried (the pattern has stages).
+    pending: bool,
     /// The dual regularization to give `BlockLdl` when it is built.
     dual_regularization: Option<f64>,
     /// Whether the last factorization is `BlockLdl`'s.
@@ -40,14 +40,14 @@ impl PivotingFallback {
     /// Whether the fallback is available: the pattern has stages and, if `BlockLdl` has
     /// been analysed already, they allowed it (else this is `SparseLdl` alone).
     pub fn can_pivot(&self) -> bool {
-        self.block.is_some() || self.pending.is_some()
+        self.block.is_some() || self.pending
     }
 
     /// `BlockLdl`, analysed on the first call that needs it (`None` where the stages do
     /// not allow it).
     fn block(&mut self) -> Result<Option<&mut BlockLdl>, KktError> {
-        if let Some(pattern) = self.pending.take() {
-            match BlockLdl::new(&pattern) {
+        if std::mem::take(&mut self.pending) {
+            match BlockLdl::new(self.sparse.pattern()) {
                 Ok(mut b) => {
                     if let Some(delta) = self.dual_regularization {
                         b.set_dual_regularization(delta);
@@ -65,6 +65,11 @@ impl PivotingFallback {
     pub fn pivoted(&self) -> bool {
         self.pivoted
     }
+
+    /// Its `SparseLdl`.
+    pub(crate) fn sparse_ldl(&self) -> &SparseLdl {
+        &self.sparse
+    }
 }
 
 impl KktSolver for PivotingFallback {
@@ -81,7 +86,7 @@ impl KktSolver for PivotingFallback {
         Ok(Self {
             sparse: SparseLdl::new(pattern)?,
             block: None,
-            pending: pattern.stages().is_some().then(|| pattern.clone()),
+            pending: pattern.stages().is_some(),
             dual_regularization: None,
             pivoted: false,
             fallbacks: 0,

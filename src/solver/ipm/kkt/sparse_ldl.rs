@@ -20,21 +20,38 @@ use super::refine::{
     Equilibrated, Equilibration, count_pivot, set_dual_entries, static_regularization,
 };
 use super::{Inertia, KktError, KktPattern, KktSolver};
+use std::sync::Arc;
 
-/// The numeric factor and what its substitutions need.
-#[derive(Debug, Clone)]
-struct Factor {
+/// The symbolic factorization: what depends on the pattern only. Factorizations of the
+/// same pattern share it ([`SparseLdl::balanced_sharing`]).
+#[derive(Debug)]
+struct Symbolic {
+    pattern: KktPattern,
     /// `fwd[new] = old`.
     fwd: Vec<usize>,
     /// L by columns: rows `l_row[q]` for `l_ptr[j] ≤ q < l_ptr[j+1]`, ascending.
     l_ptr: Vec<usize>,
     l_row: Vec<usize>,
-    l_val: Vec<f64>,
     /// Pattern of every row of L (strictly lower, ascending): columns `r_col[q]` for
-    /// `r_ptr[k] ≤ q < r_ptr[k+1]`, with values `row_val[q]` (L by rows as well, what the
-    /// forward substitution reads).
+    /// `r_ptr[k] ≤ q < r_ptr[k+1]`, with values `Factor::row_val[q]` (L by rows as well,
+    /// what the forward substitution reads).
     r_ptr: Vec<usize>,
     r_col: Vec<usize>,
+    /// Permuted upper-triangular columns: for column k, entries `a_ptr[k]..a_ptr[k+1]`
+    /// with permuted row `a_row[p]` (< k) and source slot `a_src[p]`.
+    a_ptr: Vec<usize>,
+    a_row: Vec<usize>,
+    a_src: Vec<usize>,
+    /// Source slot of the diagonal of every permuted column.
+    a_diag: Vec<usize>,
+    /// The slot in `Factor::l_val` of every entry of L's row pattern (`r_col`).
+    r_pos: Vec<usize>,
+}
+
+/// The numeric factor.
+#[derive(Debug, Clone)]
+struct Factor {
+    l_val: Vec<f64>,
     row_val: Vec<f64>,
     d: Vec<f64>,
     work: Vec<f64>,
@@ -43,19 +60,10 @@ struct Factor {
 /// Up-looking sparse LDLᵀ with precomputed symbolic structure.
 #[derive(Debug, Clone)]
 pub struct SparseLdl {
-    pattern: KktPattern,
+    sym: Arc<Symbolic>,
     f: Factor,
-    /// Permuted upper-triangular columns: for column k, entries `a_ptr[k]..a_ptr[k+1]`
-    /// with permuted row `a_row[p]` (< k) and source slot `a_src[p]`.
-    a_ptr: Vec<usize>,
-    a_row: Vec<usize>,
-    a_src: Vec<usize>,
-    /// Source slot of the diagonal of every permuted column.
-    a_diag: Vec<usize>,
     /// Static regularization of every permuted column.
     reg: Vec<f64>,
-    /// The slot in `l_val` of every entry of L's row pattern (`Factor::r_col`).
-    r_pos: Vec<usize>,
     x: Vec<f64>,
     values: Vec<f64>,
     row_max: Vec<f64>,
@@ -80,9 +88,10 @@ impl SparseLdl {
     /// Multiply-adds of one numeric factorization (the updates of every row by the
     /// columns of its pattern, each as long as that column is above the row).
     pub fn update_count(&self) -> usize {
+        let sym = &self.sym;
         (0..self.f.d.len())
-            .flat_map(|k| self.f.r_ptr[k]..self.f.r_ptr[k + 1])
-            .map(|q| self.r_pos[q] - self.f.l_ptr[self.f.r_col[q]] + 1)
+            .flat_map(|k| sym.r_ptr[k]..sym.r_ptr[k + 1])
+            .map(|q| sym.r_pos[q] - sym.l_ptr[sym.r_col[q]] + 1)
             .sum()
     }
 
@@ -96,10 +105,45 @@ impl SparseLdl {
     /// # Errors
     /// As [`KktSolver::new`].
     pub fn balanced(pattern: &KktPattern) -> Result<Self, KktError> {
-        let mut s = Self::new(pattern)?;
-        s.eq = Equilibrated::with_mode(pattern.dim(), Equilibration::Ruiz);
-        s.static_pivots = true;
-        Ok(s)
+        Ok(Self::balanced_sharing(&Self::new(pattern)?))
+    }
+
+    /// [`balanced`](Self::balanced) for the pattern of `other`, sharing its symbolic
+    /// factorization (the ordering, the elimination tree and the patterns of L, about half
+    /// of a `SparseLdl`'s memory) instead of analysing the pattern again. The numeric
+    /// factor and the work vectors are its own; the static regularization starts at the
+    /// default.
+    pub fn balanced_sharing(other: &SparseLdl) -> Self {
+        let sym = Arc::clone(&other.sym);
+        let n = sym.fwd.len();
+        let nnz_l = sym.l_row.len();
+        let reg = (0..n)
+            .map(|k| static_regularization(sym.pattern.dual_rows()[sym.fwd[k]]))
+            .collect();
+        let nnz = sym.pattern.nnz();
+        Self {
+            sym,
+            f: Factor {
+                l_val: vec![0.0; nnz_l],
+                row_val: vec![0.0; nnz_l],
+                d: vec![0.0; n],
+                work: vec![0.0; n],
+            },
+            reg,
+            x: vec![0.0; n],
+            values: vec![0.0; nnz],
+            row_max: vec![0.0; n],
+            eq: Equilibrated::with_mode(n, Equilibration::Ruiz),
+            max_abs: 0.0,
+            factored: false,
+            static_pivots: true,
+            replaced: 0,
+        }
+    }
+
+    /// The pattern this solver was analysed for.
+    pub(crate) fn pattern(&self) -> &KktPattern {
+        &self.sym.pattern
     }
 
     /// Pivots of the last factorization replaced by the static regularization (see
@@ -118,14 +162,14 @@ impl Factor {
     /// Forward, diagonal and backward substitution in place (no refinement). Both sweeps
     /// are dot products (the forward one over the rows of L, the backward one over its
     /// columns), each accumulated in the order of ascending index.
-    fn backsolve(&mut self, v: &mut [f64]) {
+    fn backsolve(&mut self, sym: &Symbolic, v: &mut [f64]) {
         let n = self.d.len();
-        let (fwd, d) = (&self.fwd[..n], &self.d[..n]);
+        let (fwd, d) = (&sym.fwd[..n], &self.d[..n]);
         let y = &mut self.work[..n];
         for (yk, &o) in y.iter_mut().zip(fwd) {
             *yk = v[o];
         }
-        let (r_ptr, r_col) = (&self.r_ptr[..=n], &self.r_col[..]);
+        let (r_ptr, r_col) = (&sym.r_ptr[..=n], &sym.r_col[..]);
         let row_val = &self.row_val[..r_col.len()];
         for k in 0..n {
             subtract_dot(y, k, r_ptr[k]..r_ptr[k + 1], r_col, row_val);
@@ -133,7 +177,7 @@ impl Factor {
         for (yj, dj) in y.iter_mut().zip(d) {
             *yj /= dj;
         }
-        let (l_ptr, l_row) = (&self.l_ptr[..=n], &self.l_row[..]);
+        let (l_ptr, l_row) = (&sym.l_ptr[..=n], &sym.l_row[..]);
         let l_val = &self.l_val[..l_row.len()];
         for j in (0..n).rev() {
             subtract_dot(y, j, l_ptr[j]..l_ptr[j + 1], l_row, l_val);
@@ -277,24 +321,26 @@ impl KktSolver for SparseLdl {
             .collect();
         let nnz_l = l_ptr[n];
         Ok(Self {
-            pattern: pattern.clone(),
-            f: Factor {
+            sym: Arc::new(Symbolic {
+                pattern: pattern.clone(),
                 fwd,
                 l_ptr,
                 l_row,
-                l_val: vec![0.0; nnz_l],
                 r_ptr,
                 r_col,
+                a_ptr,
+                a_row,
+                a_src,
+                a_diag,
+                r_pos,
+            }),
+            f: Factor {
+                l_val: vec![0.0; nnz_l],
                 row_val: vec![0.0; nnz_l],
                 d: vec![0.0; n],
                 work: vec![0.0; n],
             },
-            a_ptr,
-            a_row,
-            a_src,
-            a_diag,
             reg,
-            r_pos,
             x: vec![0.0; n],
             values: vec![0.0; pattern.nnz()],
             row_max: vec![0.0; n],
@@ -312,35 +358,39 @@ impl KktSolver for SparseLdl {
         // whole solve and a small constraint residual is resolved in its own units. The
         // inertia of S K S is that of K (Sylvester).
         self.eq
-            .start_factor(&self.pattern, values, &mut self.row_max)?;
-        self.max_abs =
-            self.eq
-                .scale_matrix(&self.pattern, values, &mut self.values, &mut self.row_max);
+            .start_factor(&self.sym.pattern, values, &mut self.row_max)?;
+        self.max_abs = self.eq.scale_matrix(
+            &self.sym.pattern,
+            values,
+            &mut self.values,
+            &mut self.row_max,
+        );
         // Local slices: the borrow checker then knows that the stores into L, D and the
         // work vector alias none of the index arrays (no reloads in the inner loop).
         let values = &self.values[..];
+        let sym = &*self.sym;
         let (a_ptr, a_row, a_src, a_diag) = (
-            &self.a_ptr[..],
-            &self.a_row[..],
-            &self.a_src[..],
-            &self.a_diag[..],
+            &sym.a_ptr[..],
+            &sym.a_row[..],
+            &sym.a_src[..],
+            &sym.a_diag[..],
         );
-        let (r_pos, reg) = (&self.r_pos[..], &self.reg[..]);
+        let (r_pos, reg) = (&sym.r_pos[..], &self.reg[..]);
         let row_max = &self.row_max[..];
         let x = &mut self.x[..];
         let f = &mut self.f;
         let n = f.d.len();
-        let (r_ptr, r_col) = (&f.r_ptr[..], &f.r_col[..]);
+        let (r_ptr, r_col) = (&sym.r_ptr[..], &sym.r_col[..]);
         let (l_ptr, l_row, l_val, row_val, d, fwd) = (
-            &f.l_ptr[..],
-            &f.l_row[..],
+            &sym.l_ptr[..],
+            &sym.l_row[..],
             &mut f.l_val[..],
             &mut f.row_val[..],
             &mut f.d[..],
-            &f.fwd[..],
+            &sym.fwd[..],
         );
         let mut inertia = Inertia::default();
-        let dual = self.pattern.dual_rows();
+        let dual = sym.pattern.dual_rows();
         let mut ok = true;
         let mut replaced = 0usize;
         let static_pivots = self.static_pivots;
@@ -394,8 +444,8 @@ impl KktSolver for SparseLdl {
     }
 
     fn set_dual_regularization(&mut self, delta: f64) {
-        let dual = self.pattern.dual_rows();
-        set_dual_entries(&mut self.reg, self.f.fwd.iter().map(|&i| dual[i]), delta);
+        let dual = self.sym.pattern.dual_rows();
+        set_dual_entries(&mut self.reg, self.sym.fwd.iter().map(|&i| dual[i]), delta);
     }
 
     fn set_refinement_shift(&mut self, shift: &[f64]) -> Result<(), KktError> {
@@ -403,14 +453,15 @@ impl KktSolver for SparseLdl {
     }
 
     fn solve(&mut self, rhs: &mut [f64]) -> Result<f64, KktError> {
+        let sym = &*self.sym;
         let f = &mut self.f;
         self.eq.solve(
-            &self.pattern,
+            &sym.pattern,
             &self.values,
             self.max_abs,
             self.factored,
             rhs,
-            &mut |v| f.backsolve(v),
+            &mut |v| f.backsolve(sym, v),
         )
     }
 }
