@@ -105,7 +105,11 @@ impl SparseLdl {
     /// # Errors
     /// As [`KktSolver::new`].
     pub fn balanced(pattern: &KktPattern) -> Result<Self, KktError> {
-        Ok(Self::balanced_sharing(&Self::new(pattern)?))
+        Ok(Self::with_symbolic(
+            Arc::new(Symbolic::analyse(pattern)?),
+            Equilibration::Ruiz,
+            true,
+        ))
     }
 
     /// [`balanced`](Self::balanced) for the pattern of `other`, sharing its symbolic
@@ -165,55 +169,14 @@ impl SparseLdl {
     }
 }
 
-impl Factor {
-    /// Forward, diagonal and backward substitution in place (no refinement). Both sweeps
-    /// are dot products (the forward one over the rows of L, the backward one over its
-    /// columns), each accumulated in the order of ascending index.
-    fn backsolve(&mut self, sym: &Symbolic, v: &mut [f64]) {
-        let n = self.d.len();
-        let (fwd, d) = (&sym.fwd[..n], &self.d[..n]);
-        let y = &mut self.work[..n];
-        for (yk, &o) in y.iter_mut().zip(fwd) {
-            *yk = v[o];
-        }
-        let (r_ptr, r_col) = (&sym.r_ptr[..=n], &sym.r_col[..]);
-        let row_val = &self.row_val[..r_col.len()];
-        for k in 0..n {
-            subtract_dot(y, k, r_ptr[k]..r_ptr[k + 1], r_col, row_val);
-        }
-        for (yj, dj) in y.iter_mut().zip(d) {
-            *yj /= dj;
-        }
-        let (l_ptr, l_row) = (&sym.l_ptr[..=n], &sym.l_row[..]);
-        let l_val = &self.l_val[..l_row.len()];
-        for j in (0..n).rev() {
-            subtract_dot(y, j, l_ptr[j]..l_ptr[j + 1], l_row, l_val);
-        }
-        for (yk, &o) in y.iter().zip(fwd) {
-            v[o] = *yk;
-        }
-    }
-}
-
-/// `y[k] −= Σ vals[q] y[idx[q]]` over the entries `range`, accumulated in their order.
-#[inline]
-fn subtract_dot(
-    y: &mut [f64],
-    k: usize,
-    range: std::ops::Range<usize>,
-    idx: &[usize],
-    vals: &[f64],
-) {
-    let (idx, vals) = (&idx[range.clone()], &vals[range]);
-    let mut acc = y[k];
-    for (&j, &l) in idx.iter().zip(vals) {
-        acc -= l * y[j];
-    }
-    y[k] = acc;
-}
-
-impl KktSolver for SparseLdl {
-    fn new(pattern: &KktPattern) -> Result<Self, KktError> {
+impl Symbolic {
+    /// The symbolic factorization of `pattern`: AMD ordering, the permuted upper triangle
+    /// with the source slot of every entry, the elimination tree and the row and column
+    /// patterns of L.
+    ///
+    /// # Errors
+    /// [`KktError::Analysis`] or [`KktError::OutOfMemory`] from the ordering.
+    fn analyse(pattern: &KktPattern) -> Result<Self, KktError> {
         let n = pattern.dim();
         let (col_ptr, row_idx) = (pattern.col_ptr(), pattern.row_idx());
         // Fill-reducing ordering.
@@ -323,7 +286,7 @@ impl KktSolver for SparseLdl {
                 next[j] += 1;
             }
         }
-        let sym = Symbolic {
+        Ok(Symbolic {
             pattern: pattern.clone(),
             fwd,
             l_ptr,
@@ -335,9 +298,61 @@ impl KktSolver for SparseLdl {
             a_src,
             a_diag,
             r_pos,
-        };
+        })
+    }
+}
+
+impl Factor {
+    /// Forward, diagonal and backward substitution in place (no refinement). Both sweeps
+    /// are dot products (the forward one over the rows of L, the backward one over its
+    /// columns), each accumulated in the order of ascending index.
+    fn backsolve(&mut self, sym: &Symbolic, v: &mut [f64]) {
+        let n = self.d.len();
+        let (fwd, d) = (&sym.fwd[..n], &self.d[..n]);
+        let y = &mut self.work[..n];
+        for (yk, &o) in y.iter_mut().zip(fwd) {
+            *yk = v[o];
+        }
+        let (r_ptr, r_col) = (&sym.r_ptr[..=n], &sym.r_col[..]);
+        let row_val = &self.row_val[..r_col.len()];
+        for k in 0..n {
+            subtract_dot(y, k, r_ptr[k]..r_ptr[k + 1], r_col, row_val);
+        }
+        for (yj, dj) in y.iter_mut().zip(d) {
+            *yj /= dj;
+        }
+        let (l_ptr, l_row) = (&sym.l_ptr[..=n], &sym.l_row[..]);
+        let l_val = &self.l_val[..l_row.len()];
+        for j in (0..n).rev() {
+            subtract_dot(y, j, l_ptr[j]..l_ptr[j + 1], l_row, l_val);
+        }
+        for (yk, &o) in y.iter().zip(fwd) {
+            v[o] = *yk;
+        }
+    }
+}
+
+/// `y[k] −= Σ vals[q] y[idx[q]]` over the entries `range`, accumulated in their order.
+#[inline]
+fn subtract_dot(
+    y: &mut [f64],
+    k: usize,
+    range: std::ops::Range<usize>,
+    idx: &[usize],
+    vals: &[f64],
+) {
+    let (idx, vals) = (&idx[range.clone()], &vals[range]);
+    let mut acc = y[k];
+    for (&j, &l) in idx.iter().zip(vals) {
+        acc -= l * y[j];
+    }
+    y[k] = acc;
+}
+
+impl KktSolver for SparseLdl {
+    fn new(pattern: &KktPattern) -> Result<Self, KktError> {
         Ok(Self::with_symbolic(
-            Arc::new(sym),
+            Arc::new(Symbolic::analyse(pattern)?),
             Equilibration::OnePass,
             false,
         ))
