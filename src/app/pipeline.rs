@@ -112,9 +112,9 @@ pub const DEFAULT_CONSTR_VIOL_TOL: f64 = 1e-11;
 /// [`DEFAULT_CONSTR_VIOL_TOL`] and IPOPT's adaptive barrier update
 /// ([`MuStrategy::Adaptive`](crate::solver::ipm::MuStrategy::Adaptive)). The paper's tasks
 /// have no bounds, so the barrier strategy does not change them; the Hermite–Simpson
-/// physical tasks take 112 / 23 / 25 / 127 iterations with it (and [`LinearSolver::Auto`]'s
-/// LU solves) against the monotone rule's 191 / 1,176 / 49 / 935, and IPOPT's 854 / 26 / 77 /
-/// 345 with its own default (README, Performance).
+/// physical tasks take 73 / 23 / 25 / 111 iterations with it (and [`LinearSolver::Auto`]'s
+/// LU solves) against the monotone rule's 426 / 414 / 49 / 559 (with `SparseLdl`), and
+/// IPOPT's 854 / 26 / 77 / 345 with its own default (README, Performance).
 pub fn default_native_options() -> crate::solver::ipm::IpmOptions {
     crate::solver::ipm::IpmOptions {
         constr_viol_tol: DEFAULT_CONSTR_VIOL_TOL,

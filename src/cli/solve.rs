@@ -40,15 +40,15 @@ pub enum LinearSolverChoice {
     SparseLdl,
     /// Sparse LDLᵀ, and a stage-wise factorization with Bunch–Kaufman pivoting on the
     /// matrices where the fixed order breaks down (on the Hermite–Simpson physical tasks it
-    /// avoids perturbing matrices that are not singular: forward-hop-physical then takes 44
-    /// iterations instead of 1,176, the other three take more).
+    /// avoids perturbing matrices that are not singular: with the monotone rule
+    /// forward-hop-physical then takes 44 iterations instead of 414, the back flip more).
     PivotingFallback,
     /// The stage-wise factorization with Bunch–Kaufman pivoting on every matrix.
     BlockLdl,
     /// The inertia of `pivoting-fallback`, and every direction from a sparse LU with
     /// partial pivoting of the unregularized matrix: the Newton direction where the
     /// regularized factorizations' refinement stalls (the default under Hermite–Simpson,
-    /// whose physical tasks then take 112 / 23 / 25 / 127 iterations), at about 4× the time
+    /// whose physical tasks then take 73 / 23 / 25 / 111 iterations), at about 5× the time
     /// per iteration.
     LuSolve,
     /// `pivoting-fallback`, and the directions of the matrices the inertia correction

@@ -14,6 +14,20 @@
 //! converges to a minimizer of the infeasibility with θ above the constraint tolerance,
 //! the problem is locally infeasible.
 //!
+//! Back in the original problem, x and the slacks are the restoration's, the constraint
+//! multipliers y the ℓ1 problem's, and the bound multipliers follow IPOPT's rule
+//! (`MinC_1NrmRestorationPhase::PerformRestoration`): the whole move of the slacks of the
+//! bounds is taken as one primal-dual Newton step from the entry point, whose
+//! complementarity rows give the multipliers' step, cut by the fraction-to-the-boundary
+//! rule, and all of them are reset to `bound_mult_init_val` if any ends above 1000. (The
+//! restoration problem's own bound multipliers of x answer to its ρ-weighted ℓ1 objective,
+//! not to the original one.) Measured on the Hermite–Simpson physical tasks from the
+//! reference guess: 73 / 23 / 25 / 111 iterations (vertical hop, forward hop, back flip,
+//! front flip) against 112 / 23 / 25 / 127 with the restoration's multipliers copied, and
+//! IPOPT's 118 / 23 / 25 / 126. Not kept, measured with it: IPOPT's y = 0 (135 / 23 / 25
+//! / 97), and ζ following the restoration iteration's own μ as IPOPT's
+//! `RestoIpoptNLP::Eta` does (362 / 23 / 25 / 99).
+//!
 //! [`Restoration`] is the iteration's [`RestorationPhase`]: it sees only the
 //! [`RestorationEntry`] the iteration hands it and writes the restored point back; its own
 //! solver is an [`Iteration`] of the ℓ1 problem without a restoration phase.
@@ -25,6 +39,7 @@ use super::iteration::{
     Iteration, NoRestoration, Outcome, RestorationEntry, RestorationPhase, WarmStart,
 };
 use super::kkt::KktSolver;
+use super::line_search::fraction_to_boundary_dual;
 use super::log::IterationRecord;
 use super::options::{IpmOptions, MuStrategy};
 use super::problem::{Layout, RowKind};
@@ -50,6 +65,9 @@ struct RestorationBuffers {
     zl0: Vec<f64>,
     zu0: Vec<f64>,
     g_orig: Vec<f64>,
+    /// The bound-multiplier step of the return to the original problem (its x, s and y
+    /// parts unused).
+    dz: Iterate,
 }
 
 impl RestorationBuffers {
@@ -63,6 +81,7 @@ impl RestorationBuffers {
             zl0: vec![0.0; n + 2 * m],
             zu0: vec![0.0; n + 2 * m],
             g_orig: vec![0.0; m],
+            dz: Iterate::zeros(layout),
         }
     }
 }
@@ -305,6 +324,7 @@ impl<K: KktSolver> RestorationPhase for Restoration<K> {
             zl0,
             zu0,
             g_orig,
+            dz,
         } = &mut self.buf;
         let resto_nlp = RestorationNlp {
             orig: nlp,
@@ -364,17 +384,17 @@ impl<K: KktSolver> RestorationPhase for Restoration<K> {
         if let Some(o) = failed {
             return (Err(o), used);
         }
-        // Back to the original problem: its part of the restoration iterate, the bound
-        // multipliers reset where they grew large, y = 0 on free rows.
+        // Back to the original problem: its part of the restoration iterate (y from the
+        // ℓ1 problem), the bound multipliers by IPOPT's step from the entry point (reset
+        // where they grew large), y = 0 on free rows.
         let inner_it = inner.iterate();
         out.x.copy_from_slice(&inner_it.x[..n]);
         out.s.copy_from_slice(&inner_it.s);
         out.y.copy_from_slice(&inner_it.y);
-        let (nl, nu) = (out.zl.len(), out.zu.len());
-        out.zl.copy_from_slice(&inner_it.zl[..nl]);
-        out.zu.copy_from_slice(&inner_it.zu[..nu]);
-        out.vl.copy_from_slice(&inner_it.vl);
-        out.vu.copy_from_slice(&inner_it.vu);
+        bound_multiplier_step(layout, entry.it, out, dz, mu);
+        let tau = entry.options.tau_min.max(1.0 - mu);
+        let alpha = fraction_to_boundary_dual(entry.it, dz, tau);
+        out.set_bound_mult_step(entry.it, alpha, dz);
         let (z1, _) = out.bound_mult_l1();
         let zmax = inf_norm(&out.zl)
             .max(inf_norm(&out.zu))
@@ -393,6 +413,32 @@ impl<K: KktSolver> RestorationPhase for Restoration<K> {
             }
         }
         (Ok(()), used)
+    }
+}
+
+/// The bound-multiplier step of IPOPT's return from restoration
+/// (`MinC_1NrmRestorationPhase::ComputeBoundMultiplierStep`): the whole change of every
+/// bound's slack from the entry point `from` to the restored point `to` is taken as one
+/// primal-dual Newton step, whose complementarity row `s Δz + z Δs = μ − s z` gives
+/// `Δz = (μ − z Δs)/s − z`, with s and z the slack and multiplier at `from`. Writes the
+/// bound-multiplier parts of `dz`.
+fn bound_multiplier_step(layout: &Layout, from: &Iterate, to: &Iterate, dz: &mut Iterate, mu: f64) {
+    let step = |z: f64, s_from: f64, s_to: f64| (mu - z * (s_to - s_from)) / s_from - z;
+    for (k, &j) in layout.x_lower.iter().enumerate() {
+        let (a, b) = (from.x[j] - layout.x_l[j], to.x[j] - layout.x_l[j]);
+        dz.zl[k] = step(from.zl[k], a, b);
+    }
+    for (k, &j) in layout.x_upper.iter().enumerate() {
+        let (a, b) = (layout.x_u[j] - from.x[j], layout.x_u[j] - to.x[j]);
+        dz.zu[k] = step(from.zu[k], a, b);
+    }
+    for (k, &i) in layout.s_lower.iter().enumerate() {
+        let (a, b) = (from.s[i] - layout.s_l(i), to.s[i] - layout.s_l(i));
+        dz.vl[k] = step(from.vl[k], a, b);
+    }
+    for (k, &i) in layout.s_upper.iter().enumerate() {
+        let (a, b) = (layout.s_u(i) - from.s[i], layout.s_u(i) - to.s[i]);
+        dz.vu[k] = step(from.vu[k], a, b);
     }
 }
 
