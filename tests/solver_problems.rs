@@ -396,6 +396,38 @@ fn rosenbrock_from_the_classic_start() {
 }
 
 #[test]
+fn least_squares_multipliers_fit_the_slack_of_an_inequality_row() {
+    // min x² s.t. x ≥ 1 (a row with a slack s ≥ 1) from x₀ = 2, s₀ = 2, v₀ = 1: the
+    // estimate minimizes ‖∇ₓL‖² + ‖∇ₛL‖² = (4 + y)² + (−1 − y)², so y = −2.5 and the
+    // initial dual infeasibility is 1.5 (IPOPT's `LeastSquareMults`); with the slack's
+    // right-hand side of the wrong sign it fitted y = −1.5, a dual infeasibility of 2.5.
+    let p = Problem {
+        n: 1,
+        m: 1,
+        x_l: vec![f64::NEG_INFINITY],
+        x_u: vec![f64::INFINITY],
+        g_l: vec![1.0],
+        g_u: vec![f64::INFINITY],
+        x0: vec![2.0],
+        f: Box::new(|x| x[0] * x[0]),
+        grad: Box::new(|x, g| g[0] = 2.0 * x[0]),
+        g: Box::new(|x, g| g[0] = x[0]),
+        jac: pattern(&[(0, 0)]),
+        jac_v: Box::new(|_, v| v[0] = 1.0),
+        hess: lower_pattern(1),
+        hess_v: Box::new(|_, s, _, v| v[0] = 2.0 * s),
+    };
+    let (r, log) = solve_logged(&p, IpmOptions::default());
+    assert!(
+        (log[0].inf_du - 1.5).abs() < 1e-12,
+        "initial dual infeasibility {}",
+        log[0].inf_du
+    );
+    assert_eq!(r.status, SolveStatus::Converged);
+    assert!((r.x[0] - 1.0).abs() < 1e-8, "{:?}", r.x);
+}
+
+#[test]
 fn duplicated_equality_constraint_converges() {
     // min (x0 − 1)² + (x1 − 2)² + x2²  s.t.  x0 + x1 + x2 = 1 (twice), 2x0 + 2x1 + 2x2 = 2.
     let p = Problem {

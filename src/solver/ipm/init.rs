@@ -96,7 +96,8 @@ impl<K: KktSolver> Iteration<K> {
         let layout = &self.layout;
         let ws = &mut self.ws;
         ws.it.y.fill(0.0);
-        // lag_x with y = 0: ∇f − z_L + z_U; lag_s with y = 0: −v_L + v_U.
+        // lag_x with y = 0: ∇f − z_L + z_U; lag_s with y = 0: −v_L + v_U. The slacks' rows
+        // w_s − y = −lag_s(0) are eliminated into the inequality rows: J w_x − y = −lag_s(0).
         ws.update_lagrangian(layout);
         for j in 0..n {
             ws.diag_x[j] = 1.0;
@@ -105,7 +106,7 @@ impl<K: KktSolver> Iteration<K> {
         for i in 0..m {
             let (d, r) = match layout.rows[i] {
                 RowKind::Equality => (0.0, 0.0),
-                RowKind::Inequality(k) => (-1.0, ws.lag_s[k]),
+                RowKind::Inequality(k) => (-1.0, -ws.lag_s[k]),
                 RowKind::Free => (-1.0, 0.0),
             };
             ws.diag_c[i] = d;
