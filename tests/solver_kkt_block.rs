@@ -593,8 +593,9 @@ fn pivoting_fallback_without_stages_is_sparse_ldl() {
 #[test]
 fn ipm_solver_with_the_fallback_solves_a_physical_task() {
     // Forward-hop-physical: SparseLdl's breakdowns make the inertia correction add δ_c
-    // (583 iterations; 414 with the monotone rule); with the fallback the matrix is perturbed only where BlockLdl
-    // also needs it, and the same optimum is reached in far fewer iterations.
+    // (583 iterations; 414 with the monotone rule); with the fallback the matrix is
+    // perturbed only where BlockLdl also needs it, and the same optimum is reached in far
+    // fewer iterations.
     let nlp = HopperNlp::new(hopper::ocp::tasks::builtin("forward-hop-physical").expect("task"))
         .expect("valid");
     let options = hopper::app::pipeline::default_native_options();
