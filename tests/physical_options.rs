@@ -418,3 +418,24 @@ fn invalid_options_are_named() {
         assert!(err.to_string().contains(field), "{err}");
     }
 }
+
+/// The physical leg under implicit Euler (the forward hop with all five options): the
+/// regularized factorizations miss its first directions (‖Δx‖∞ 121 where the Newton step,
+/// which IPOPT takes, has 241) and `balanced-ldl` takes 41 iterations; the default linear
+/// solver takes the LU's directions for a problem with inequalities and follows IPOPT's
+/// path, 24 iterations to the same optimum.
+#[test]
+fn the_default_linear_solver_follows_newton_on_the_physical_leg_under_implicit_euler() {
+    let task = Task {
+        actuation: Actuation::Knee,
+        options: TaskOptions::physical(),
+        ..builtin("forward-hop").expect("built-in forward hop")
+    };
+    let (o, _) = solve(&task, &Backend::native(default_native_options()));
+    assert!(
+        o.result.iterations <= 30,
+        "{} iterations (IPOPT: 24)",
+        o.result.iterations
+    );
+    assert!((cost(&o) - 6823.935805).abs() < 1e-5, "cost {}", cost(&o));
+}

@@ -139,12 +139,16 @@ pub fn default_ipopt_options() -> crate::solver::ipopt::IpoptOptions {
 /// The KKT linear solver of the native interior-point method.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum LinearSolver {
-    /// By the task's transcription (the default): [`LuSolve`](Self::LuSolve) under
-    /// Hermite–Simpson, whose nearly dependent foot-pin rows stall the regularized
-    /// factorizations' refinement, and [`BalancedLdl`](Self::BalancedLdl) under implicit
-    /// Euler, where it is accurate enough at a third of the LU's cost per iteration and
-    /// with linear memory (the paper tasks converge from ≥ 99% of perturbed starts with it,
-    /// from 96.5–98.5% with `SparseLdl`; README, Performance).
+    /// By the problem (the default): [`LuSolve`](Self::LuSolve) under Hermite–Simpson,
+    /// whose nearly dependent foot-pin rows stall the regularized factorizations'
+    /// refinement, and under implicit Euler where the problem has inequalities (variable
+    /// bounds or inequality rows: the physical options of PROBLEM.md §6), whose first
+    /// directions the regularized factorizations already miss (knee actuation with friction:
+    /// ‖Δx‖∞ 121 where the Newton step has 241); [`BalancedLdl`](Self::BalancedLdl) for
+    /// the implicit-Euler problems without inequalities (the paper's tasks), where it is
+    /// accurate enough at a third of the LU's cost per iteration and with linear memory (the
+    /// paper tasks converge from ≥ 99% of perturbed starts with it, from 96.5–98.5% with
+    /// `SparseLdl`; README, Performance).
     #[default]
     Auto,
     /// [`SparseLdl`](crate::solver::ipm::kkt::SparseLdl): sparse LDLᵀ in a fixed AMD order,
@@ -339,6 +343,21 @@ pub fn solve_task(
     solve_task_from(task, backend, None, log)
 }
 
+/// Whether `nlp` has an inequality: a finite bound on a variable that is not fixed, or a
+/// constraint row whose bounds differ.
+fn has_inequalities(nlp: &dyn crate::solver::Nlp) -> bool {
+    let (n, m) = (nlp.num_variables(), nlp.num_constraints());
+    let (mut lo, mut hi) = (vec![0.0; n], vec![0.0; n]);
+    nlp.variable_bounds(&mut lo, &mut hi);
+    let bounded = lo
+        .iter()
+        .zip(&hi)
+        .any(|(&l, &u)| l != u && (l.is_finite() || u.is_finite()));
+    let (mut gl, mut gu) = (vec![0.0; m], vec![0.0; m]);
+    nlp.constraint_bounds(&mut gl, &mut gu);
+    bounded || gl.iter().zip(&gu).any(|(l, u)| l != u)
+}
+
 /// One native solve of `nlp` from its initial point with the KKT solver `K`.
 fn solve_native<K: crate::solver::ipm::kkt::KktSolver>(
     nlp: &crate::ocp::HopperNlp,
@@ -389,12 +408,13 @@ pub fn solve_task_from(
             use crate::solver::ipm::kkt::{
                 AutoKkt, BalancedLdl, LuSolve, PivotingFallback, SparseLdl,
             };
-            match (linear, task.scheme) {
+            let lu = task.scheme == Scheme::HermiteSimpson || has_inequalities(&nlp);
+            match (linear, lu) {
                 (LinearSolver::SparseLdl, _) => solve_native::<SparseLdl>(&nlp, options, log)?,
-                (LinearSolver::BalancedLdl, _) | (LinearSolver::Auto, Scheme::ImplicitEuler) => {
+                (LinearSolver::BalancedLdl, _) | (LinearSolver::Auto, false) => {
                     solve_native::<BalancedLdl>(&nlp, options, log)?
                 }
-                (LinearSolver::LuSolve, _) | (LinearSolver::Auto, Scheme::HermiteSimpson) => {
+                (LinearSolver::LuSolve, _) | (LinearSolver::Auto, true) => {
                     solve_native::<LuSolve>(&nlp, options, log)?
                 }
                 (LinearSolver::PivotingFallback, _) => {

@@ -48,13 +48,13 @@ pub enum LinearSolverChoice {
     /// The inertia of `pivoting-fallback`, and every direction from a sparse LU with
     /// partial pivoting of the unregularized matrix: the Newton direction where the
     /// regularized factorizations' refinement stalls (the default under Hermite–Simpson,
-    /// whose physical tasks then take 73 / 23 / 25 / 111 iterations), at about 5× the time
-    /// per iteration.
+    /// whose physical tasks then take 73 / 23 / 25 / 111 iterations, and for problems with
+    /// inequalities under implicit Euler), at about 5× the time per iteration.
     LuSolve,
     /// `pivoting-fallback`, and the directions of the matrices the inertia correction
     /// perturbed (δ_w > 0) from a second sparse LDLᵀ of the same matrix under Ruiz's
-    /// equilibration (the default under implicit Euler: the paper tasks then converge from
-    /// ≥ 99% of perturbed starts).
+    /// equilibration (the default under implicit Euler where the problem has no inequalities,
+    /// the paper's tasks: they then converge from ≥ 99% of perturbed starts).
     BalancedLdl,
 }
 
@@ -122,9 +122,10 @@ pub struct SolveArgs {
     /// Barrier-parameter update rule.
     #[arg(long, value_enum, default_value_t = MuChoice::Adaptive)]
     pub mu_strategy: MuChoice,
-    /// KKT linear solver of the native solver [default: by the task's transcription:
-    /// lu-solve under Hermite–Simpson, balanced-ldl under implicit Euler] (with `--solver
-    /// ipopt` use `--ipopt-option linear_solver=NAME`).
+    /// KKT linear solver of the native solver [default: by the problem: lu-solve under
+    /// Hermite–Simpson and wherever the problem has inequalities (the physical options),
+    /// balanced-ldl under implicit Euler without them] (with `--solver ipopt` use
+    /// `--ipopt-option linear_solver=NAME`).
     #[arg(long, value_enum)]
     pub linear_solver: Option<LinearSolverChoice>,
     /// Extra IPOPT option NAME=VALUE (repeatable; integers, numbers or strings), e.g.

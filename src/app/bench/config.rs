@@ -93,7 +93,7 @@ pub struct BenchConfig {
     pub scaling: Option<ScalingConfig>,
     /// Iteration limit of every solve; `None` keeps each solver's default (3000).
     pub max_iter: Option<usize>,
-    /// The native solver's KKT solver (default: by the task's transcription).
+    /// The native solver's KKT solver (default: by the transcription and the inequalities).
     pub linear_solver: LinearSolver,
 }
 

@@ -142,7 +142,7 @@ pub struct BenchReport {
     pub repeat: usize,
     /// Iteration limit of every solve; `None`: each solver's default (3000).
     pub max_iter: Option<usize>,
-    /// The native solver's KKT solver (`auto`: by the task's transcription).
+    /// The native solver's KKT solver (`auto`: by the transcription and the inequalities).
     pub linear_solver: String,
     /// The timing table, one entry per task.
     pub tasks: Vec<TaskBench>,

@@ -29,7 +29,8 @@
 //!   [`LuSolve`](kkt::LuSolve), an LDLᵀ's inertia with the directions of a sparse LU of the
 //!   unregularized matrix, for KKT matrices whose regularized factorizations refine poorly;
 //!   and [`BalancedLdl`](kkt::BalancedLdl), whose matrices with a Hessian perturbation δ_w
-//!   are solved by a Ruiz-balanced `SparseLdl` (`hopper`'s default under implicit Euler).
+//!   are solved by a Ruiz-balanced `SparseLdl` (`hopper`'s default for implicit-Euler
+//!   problems without inequalities).
 //! - `solver`: [`IpmSolver`], the core iteration with its restoration phase.
 //! - `barrier`: the barrier-parameter updates, IPOPT's monotone rule and its adaptive
 //!   strategy ([`MuStrategy`]).
