@@ -343,21 +343,6 @@ pub fn solve_task(
     solve_task_from(task, backend, None, log)
 }
 
-/// Whether `nlp` has an inequality: a finite bound on a variable that is not fixed, or a
-/// constraint row whose bounds differ.
-fn has_inequalities(nlp: &dyn crate::solver::Nlp) -> bool {
-    let (n, m) = (nlp.num_variables(), nlp.num_constraints());
-    let (mut lo, mut hi) = (vec![0.0; n], vec![0.0; n]);
-    nlp.variable_bounds(&mut lo, &mut hi);
-    let bounded = lo
-        .iter()
-        .zip(&hi)
-        .any(|(&l, &u)| l != u && (l.is_finite() || u.is_finite()));
-    let (mut gl, mut gu) = (vec![0.0; m], vec![0.0; m]);
-    nlp.constraint_bounds(&mut gl, &mut gu);
-    bounded || gl.iter().zip(&gu).any(|(l, u)| l != u)
-}
-
 /// One native solve of `nlp` from its initial point with the KKT solver `K`.
 fn solve_native<K: crate::solver::ipm::kkt::KktSolver>(
     nlp: &crate::ocp::HopperNlp,
@@ -408,7 +393,9 @@ pub fn solve_task_from(
             use crate::solver::ipm::kkt::{
                 AutoKkt, BalancedLdl, LuSolve, PivotingFallback, SparseLdl,
             };
-            let lu = task.scheme == Scheme::HermiteSimpson || has_inequalities(&nlp);
+            // The task's physical options are what give the NLP its inequalities (variable
+            // bounds and inequality rows; the knee actuation only fixes variables).
+            let lu = task.scheme == Scheme::HermiteSimpson || task.options.any();
             match (linear, lu) {
                 (LinearSolver::SparseLdl, _) => solve_native::<SparseLdl>(&nlp, options, log)?,
                 (LinearSolver::BalancedLdl, _) | (LinearSolver::Auto, false) => {
