@@ -4,7 +4,8 @@
 //! slider move, through the slider's `input` event), dumps the DOM after the scripts ran and
 //! checks: no console message at all, every player initialised, and the leg's drawing at the
 //! knot of that time equal to PROBLEM.md §1's kinematics — and different at other times.
-//! Playback is checked by loading the page without `?t` under a virtual-time budget.
+//! Playback is checked by loading the page without `?t` and holding its `load` event open
+//! for a second of wall time.
 //! Without a browser the test fails when `CI` is set and otherwise says it did not run.
 
 mod plot_support;
@@ -218,6 +219,44 @@ fn player_draws_the_leg_of_the_slider_time_without_console_errors() {
     );
 }
 
+/// A copy of `page` whose `load` event waits for an image read from a named pipe, which a
+/// thread fills after `hold` of wall time: `--dump-dom` dumps at `load`, and without the
+/// hold that is before the browser has drawn more than a frame or two. (A virtual-time
+/// budget does not help: animation frames follow the wall clock, and virtual time skips
+/// ahead while the page waits for them.)
+fn held_copy(page: &Path, dir: &Path, hold: Duration) -> PathBuf {
+    let pipe = dir.join("hold.svg");
+    let _ = std::fs::remove_file(&pipe);
+    let made = Command::new("mkfifo").arg(&pipe).status().expect("mkfifo");
+    assert!(made.success(), "mkfifo {}", pipe.display());
+    let html = std::fs::read_to_string(page).unwrap();
+    let held = html.replacen(
+        "</body>",
+        "<img src=\"hold.svg\" alt=\"\" width=\"1\" height=\"1\"></body>",
+        1,
+    );
+    assert_ne!(held, html, "no </body> in {}", page.display());
+    let copy = dir.join("held.html");
+    std::fs::write(&copy, held).unwrap();
+    std::thread::spawn(move || {
+        std::thread::sleep(hold);
+        // Opening for writing waits for the browser to open the pipe for reading.
+        if let Ok(mut w) = std::fs::OpenOptions::new().write(true).open(&pipe) {
+            let _ =
+                w.write_all(br#"<svg xmlns="http://www.w3.org/2000/svg" width="1" height="1"/>"#);
+        }
+    });
+    copy
+}
+
+/// The value of `data-<name>` on the first element that carries it.
+fn data_attr<T: std::str::FromStr>(dom: &str, name: &str) -> Option<T> {
+    dom.split(&format!("data-{name}=\""))
+        .nth(1)
+        .and_then(|r| r.split('"').next())
+        .and_then(|v| v.parse().ok())
+}
+
 #[test]
 fn player_page_plays_on_its_own() {
     let Some(browser) = browser_or_skip() else {
@@ -226,29 +265,33 @@ fn player_page_plays_on_its_own() {
     let sol = vertical_hop();
     let dir = out_dir("browser_autoplay");
     let page = write_animation_html(&sol, &dir.join("animation.html")).unwrap();
-    // Without ?t the page starts playing; give it a second of virtual time, and more if
-    // the browser produced no frame within it (a loaded machine).
-    let (mut dom, mut knot) = (String::new(), 0usize);
-    for budget in [1000, 1500, 2500] {
-        let arg = format!("--virtual-time-budget={budget}");
-        let (page_dom, console) = dump_url(&browser, &page, "", &[&arg], &dir.join("chromium"));
+    // Without ?t the page starts playing. Hold it open for a second of wall time, and
+    // longer if the browser drew fewer than five frames in it (a loaded machine).
+    let mut seen = None;
+    for hold in [1.0, 2.0, 4.0] {
+        let held = held_copy(&page, &dir, Duration::from_secs_f64(hold));
+        let (dom, console) = dump_url(&browser, &held, "", &[], &dir.join("chromium"));
         assert!(console.is_empty(), "console output: {console:#?}");
-        assert!(page_dom.contains("class=\"hp-play\">Pause<"), "not playing");
-        knot = page_dom
-            .split("data-knot=\"")
-            .nth(1)
-            .and_then(|r| r.split('"').next())
-            .and_then(|v| v.parse().ok())
-            .expect("no data-knot");
-        dom = page_dom;
-        if knot > 0 {
+        assert!(dom.contains("class=\"hp-play\">Pause<"), "not playing");
+        let frames: usize = data_attr(&dom, "frames").unwrap_or(0);
+        seen = Some((dom, frames));
+        if frames >= 5 {
             break;
         }
     }
+    let (dom, frames) = seen.unwrap();
     assert!(
-        knot > 0,
-        "playback did not advance within 1, 1.5 or 2.5 s of virtual time"
+        frames >= 5,
+        "the player drew {frames} frames in 1, 2 and 4 s of wall time"
     );
+    // The playback clock ran (the loop restarts it at 0 after the last knot), and the knot
+    // shown is the clock's.
+    let time: f64 = data_attr(&dom, "time").expect("no data-time");
+    let knot: usize = data_attr(&dom, "knot").expect("no data-knot");
+    let h = sol.params.h;
+    let t_end = (sol.x.len() - 1) as f64 * h;
+    assert!((0.0..=t_end + 1e-9).contains(&time), "clock {time} s");
+    assert_eq!(knot, (time / h).round() as usize, "clock {time} s");
     let (l1, _, _) = drawn_leg(&dom, 0);
     let [foot, knee, ..] = leg(&sol, knot);
     assert!(

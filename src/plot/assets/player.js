@@ -3,6 +3,8 @@
 // arrow (m, the scaled and clipped contact-force arrow), force (N), weight (N),
 // panels (px geometry of the figure's plotting areas, for the time cursor).
 // URL parameter ?t=<seconds> shows that time (paused), as if the slider had been moved.
+// While playing, the root element carries data-time (the playback clock, s) and data-frames
+// (the animation frames drawn since the page loaded) beside data-knot.
 (function () {
   'use strict';
   var SVG_NS = 'http://www.w3.org/2000/svg';
@@ -49,6 +51,7 @@
     var playing = false;
     var simTime = 0;
     var lastStamp = null;
+    var frames = 0;
 
     function show(k) {
       knot = Math.max(0, Math.min(last, Math.round(k)));
@@ -91,6 +94,9 @@
         if (simTime > data.t[last]) { simTime = 0; }
       }
       lastStamp = stamp;
+      frames += 1;
+      root.setAttribute('data-frames', String(frames));
+      root.setAttribute('data-time', String(simTime));
       show(simTime / data.h);
       window.requestAnimationFrame(step);
     }
