@@ -566,6 +566,69 @@ fn nonconvex_problem_uses_inertia_correction() {
     );
 }
 
+/// min x0²/2 − x1²/2 + x1⁴/4 from (1, 0.1): a saddle at 0, minima at x1 = ±1. At the
+/// start W = diag(1, −0.97) has the wrong inertia, but the Newton step d = −W⁻¹∇f has
+/// positive curvature, dᵀWd = 0.980 ‖d‖².
+fn saddle() -> Problem {
+    Problem {
+        n: 2,
+        m: 0,
+        x_l: vec![f64::NEG_INFINITY; 2],
+        x_u: vec![f64::INFINITY; 2],
+        g_l: vec![],
+        g_u: vec![],
+        x0: vec![1.0, 0.1],
+        f: Box::new(|x| 0.5 * x[0] * x[0] - 0.5 * x[1] * x[1] + 0.25 * x[1].powi(4)),
+        grad: Box::new(|x, g| {
+            g[0] = x[0];
+            g[1] = -x[1] + x[1].powi(3);
+        }),
+        g: Box::new(|_, _| {}),
+        jac: SparsityPattern::default(),
+        jac_v: Box::new(|_, _| {}),
+        hess: pattern(&[(0, 0), (1, 1)]),
+        hess_v: Box::new(|x, s, _, v| {
+            v[0] = s;
+            v[1] = s * (-1.0 + 3.0 * x[1] * x[1]);
+        }),
+    }
+}
+
+#[test]
+fn curvature_test_keeps_a_direction_of_positive_curvature() {
+    let p = saddle();
+    let first = |alpha: f64| {
+        let options = IpmOptions {
+            neg_curv_test_tol: alpha,
+            ..IpmOptions::default()
+        };
+        let (_, log) = solve_logged(&p, options);
+        log[1]
+    };
+    // Inertia alone (the default): the first step needs δ_w, found on a second
+    // factorization at least.
+    let plain = first(0.0);
+    assert!(plain.regularization.is_some() && plain.factorizations >= 2);
+    // Zavala–Chiang with α_n below the direction's curvature ratio 0.980: the first
+    // factorization's direction is kept.
+    let kept = first(0.9);
+    assert_eq!((kept.regularization, kept.factorizations), (None, 1));
+    // With α_n above it the direction is rejected and δ_w found as without the test.
+    let rejected = first(1.1);
+    assert!(rejected.regularization.is_some() && rejected.factorizations >= 2);
+    let bad = IpmOptions {
+        neg_curv_test_tol: -1.0,
+        ..IpmOptions::default()
+    };
+    assert!(matches!(
+        IpmSolver::<hopper::solver::ipm::kkt::SparseLdl>::new(&p, bad),
+        Err(IpmError::InvalidOption {
+            name: "neg_curv_test_tol",
+            ..
+        })
+    ));
+}
+
 #[test]
 fn warm_start_from_the_solution_is_quick() {
     let p = hs071();

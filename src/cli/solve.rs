@@ -122,6 +122,13 @@ pub struct SolveArgs {
     /// Barrier-parameter update rule.
     #[arg(long, value_enum, default_value_t = MuChoice::Adaptive)]
     pub mu_strategy: MuChoice,
+    /// IPOPT's `neg_curv_test_tol` α_n (Zavala & Chiang 2014), for both solvers: where the
+    /// KKT matrix has the wrong inertia, keep its direction d without perturbing the
+    /// Hessian if dᵀ(W + Σ + δ_w I)d ≥ α_n‖d‖². 0 (the default, IPOPT's) tests the inertia
+    /// alone. A heuristic that changes the path: on the paper's back flip 1e-12 takes 17
+    /// iterations instead of 43, but the front flip then ends at a 63% costlier minimum.
+    #[arg(long, value_name = "ALPHA", default_value_t = 0.0, value_parser = super::physics::parse_non_negative)]
+    pub neg_curv_test_tol: f64,
     /// KKT linear solver of the native solver [default: by the problem: lu-solve under
     /// Hermite–Simpson and wherever the problem has inequalities (the physical options),
     /// balanced-ldl under implicit Euler without them] (with `--solver ipopt` use
@@ -171,6 +178,7 @@ impl SolveArgs {
                     dual_inf_tol: self.dual_inf_tol,
                     max_iter: self.max_iter,
                     mu_strategy,
+                    neg_curv_test_tol: self.neg_curv_test_tol,
                     ..IpmOptions::default()
                 };
                 options.validate()?;
@@ -207,6 +215,12 @@ fn ipopt_backend(args: &SolveArgs) -> anyhow::Result<Backend> {
         },
         ..IpoptOptions::default()
     };
+    if args.neg_curv_test_tol > 0.0 {
+        options = options.with_option(
+            "neg_curv_test_tol",
+            OptionValue::Num(args.neg_curv_test_tol),
+        );
+    }
     for raw in &args.ipopt_options {
         let Some((name, value)) = raw.split_once('=') else {
             bail!("--ipopt-option `{raw}`: expected NAME=VALUE");

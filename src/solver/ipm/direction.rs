@@ -88,6 +88,19 @@ impl<K: KktSolver> Iteration<K> {
                     _ => singular = true,
                 }
             }
+            if !singular
+                && inertia != expected
+                && self.options.neg_curv_test_tol > 0.0
+                && delta_c == 0.0
+                && let Some(ratio) = self.solve_direction(rhs_mu, false)
+                && ratio <= MAX_RESIDUAL_RATIO
+                && self.sufficient_curvature(delta_w)
+            {
+                if delta_w > 0.0 {
+                    st.delta_w_last = delta_w;
+                }
+                return Some(delta_w);
+            }
             if attempt == 0 {
                 if singular {
                     delta_c = DELTA_C_BAR * mu.powf(KAPPA_C);
@@ -112,6 +125,38 @@ impl<K: KktSolver> Iteration<K> {
             }
             attempt += 1;
         }
+    }
+
+    /// Zavala & Chiang's curvature test on the direction in `ws.dir` (IPOPT's
+    /// `PDFullSpaceSolver::SolveOnce` with `neg_curv_test_tol`): whether
+    /// dₓᵀ(W + Σ_x + δ_w)dₓ + dₛᵀ(Σ_s + δ_w)dₛ ≥ α_n (‖dₓ‖² + ‖dₛ‖²).
+    fn sufficient_curvature(&self, delta_w: f64) -> bool {
+        let layout = &self.layout;
+        let ws = &self.ws;
+        let dx = &ws.dir.x;
+        let mut curv = 0.0;
+        for ((&r, &c), &v) in layout.hess.rows.iter().zip(&layout.hess.cols).zip(&ws.hess) {
+            if layout.fixed[r] || layout.fixed[c] {
+                continue;
+            }
+            curv += if r == c {
+                v * dx[r] * dx[r]
+            } else {
+                2.0 * v * dx[r] * dx[c]
+            };
+        }
+        let mut norm2 = 0.0;
+        for ((&d, &fixed), &sigma) in dx.iter().zip(&layout.fixed).zip(&ws.sigma_x) {
+            if !fixed {
+                curv += (sigma + delta_w) * d * d;
+                norm2 += d * d;
+            }
+        }
+        for (k, &d) in ws.dir.s.iter().enumerate() {
+            curv += (ws.d_s[k] + delta_w) * d * d;
+            norm2 += d * d;
+        }
+        curv >= self.options.neg_curv_test_tol * norm2
     }
 
     /// The gradient of the barrier objective φ_μ into `ws.phi_x`, `ws.phi_s` (0 at fixed

@@ -67,6 +67,12 @@ pub struct IpmOptions {
     /// the dual block's smallest eigenvalues. Those shrink on fine time grids (like h² on
     /// the hopper's stance): `hopper` lowers it there.
     pub static_dual_regularization: f64,
+    /// IPOPT's `neg_curv_test_tol` (α_n of Zavala & Chiang 2014): if > 0, a factorization
+    /// of the wrong inertia (but nonsingular) is not perturbed when its direction d has
+    /// sufficiently positive curvature, dᵀ(W + Σ + δ_w I)d ≥ α_n ‖d‖², the test taken with
+    /// the primal regularization (IPOPT's `neg_curv_test_reg yes`). Default 0: the inertia
+    /// test alone (IPOPT's default).
+    pub neg_curv_test_tol: f64,
     /// Whether the restoration phase may be entered (default true; it is switched off
     /// inside the restoration phase itself).
     pub restoration: bool,
@@ -108,6 +114,7 @@ impl Default for IpmOptions {
             warm_start_bound_push: 1e-3,
             warm_start_mult_bound_push: 1e-3,
             static_dual_regularization: crate::solver::ipm::kkt::STATIC_DUAL_REGULARIZATION,
+            neg_curv_test_tol: 0.0,
             restoration: true,
             preallocate_restoration: false,
             preallocate_fallback: false,
@@ -153,6 +160,13 @@ impl IpmOptions {
         )?;
         if self.kappa_sigma.is_nan() || self.kappa_sigma < 1.0 {
             return Err(invalid("kappa_sigma", self.kappa_sigma, "must be ≥ 1"));
+        }
+        if !(self.neg_curv_test_tol >= 0.0 && self.neg_curv_test_tol.is_finite()) {
+            return Err(invalid(
+                "neg_curv_test_tol",
+                self.neg_curv_test_tol,
+                "must be finite and ≥ 0",
+            ));
         }
         if !(self.static_dual_regularization >= 0.0 && self.static_dual_regularization < 1.0) {
             return Err(invalid(
