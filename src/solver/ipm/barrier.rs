@@ -280,17 +280,8 @@ impl<K: KktSolver> Iteration<K> {
             let p = (slack + alpha_pr * dslack) * (z + alpha_du * dz);
             compl += p * p;
         };
-        for (k, &j) in layout.x_lower.iter().enumerate() {
-            add(it.x[j] - layout.x_l[j], d.x[j], it.zl[k], d.zl[k]);
-        }
-        for (k, &j) in layout.x_upper.iter().enumerate() {
-            add(layout.x_u[j] - it.x[j], -d.x[j], it.zu[k], d.zu[k]);
-        }
-        for (k, &sk) in layout.s_lower.iter().enumerate() {
-            add(it.s[sk] - layout.s_l(sk), d.s[sk], it.vl[k], d.vl[k]);
-        }
-        for (k, &sk) in layout.s_upper.iter().enumerate() {
-            add(layout.s_u(sk) - it.s[sk], -d.s[sk], it.vu[k], d.vu[k]);
+        for b in layout.bounds() {
+            add(b.distance_at(it), b.step_of(d), b.mult(it), b.mult(d));
         }
         let n_dual = layout.fixed.iter().filter(|&&f| !f).count() + ws.lag_s.len();
         let dual2 = dot(&ws.lag_x, &ws.lag_x) + dot(&ws.lag_s, &ws.lag_s);

@@ -32,18 +32,14 @@ impl<K: KktSolver> Iteration<K> {
             let ws = &mut self.ws;
             // Σ_x and the barrier gradient.
             ws.sigma_x.fill(0.0);
-            for (k, &j) in layout.x_lower.iter().enumerate() {
-                ws.sigma_x[j] += ws.it.zl[k] / (ws.it.x[j] - layout.x_l[j]);
-            }
-            for (k, &j) in layout.x_upper.iter().enumerate() {
-                ws.sigma_x[j] += ws.it.zu[k] / (layout.x_u[j] - ws.it.x[j]);
-            }
             ws.d_s.fill(0.0);
-            for (k, &sk) in layout.s_lower.iter().enumerate() {
-                ws.d_s[sk] += ws.it.vl[k] / (ws.it.s[sk] - layout.s_l(sk));
-            }
-            for (k, &sk) in layout.s_upper.iter().enumerate() {
-                ws.d_s[sk] += ws.it.vu[k] / (layout.s_u(sk) - ws.it.s[sk]);
+            for b in layout.bounds() {
+                let t = b.mult(&ws.it) / b.distance_at(&ws.it);
+                if b.on_slack {
+                    ws.d_s[b.index] += t;
+                } else {
+                    ws.sigma_x[b.index] += t;
+                }
             }
             self.asm.load(Some(&ws.hess), &ws.jac);
         }
@@ -269,21 +265,10 @@ impl<K: KktSolver> Iteration<K> {
             dir.s[k] = (dir.y[i] - r_s) * d_inv;
         }
         let it = &ws.it;
-        for (k, &j) in layout.x_lower.iter().enumerate() {
-            let d = it.x[j] - layout.x_l[j];
-            dir.zl[k] = (mu - it.zl[k] * d - it.zl[k] * dir.x[j]) / d;
-        }
-        for (k, &j) in layout.x_upper.iter().enumerate() {
-            let d = layout.x_u[j] - it.x[j];
-            dir.zu[k] = (mu - it.zu[k] * d + it.zu[k] * dir.x[j]) / d;
-        }
-        for (k, &sk) in layout.s_lower.iter().enumerate() {
-            let d = it.s[sk] - layout.s_l(sk);
-            dir.vl[k] = (mu - it.vl[k] * d - it.vl[k] * dir.s[sk]) / d;
-        }
-        for (k, &sk) in layout.s_upper.iter().enumerate() {
-            let d = layout.s_u(sk) - it.s[sk];
-            dir.vu[k] = (mu - it.vu[k] * d + it.vu[k] * dir.s[sk]) / d;
+        for b in layout.bounds() {
+            let (d, z) = (b.distance_at(it), b.mult(it));
+            let dd = b.step_of(dir);
+            *b.mult_mut(dir) = (mu - z * d - z * dd) / d;
         }
         Some(ratio)
     }

@@ -183,11 +183,9 @@ impl<K: KktSolver> Iteration<K> {
         let n = layout.n;
         let mut z_lower = vec![0.0; n];
         let mut z_upper = vec![0.0; n];
-        for (k, &j) in layout.x_lower.iter().enumerate() {
-            z_lower[j] = ws.it.zl[k];
-        }
-        for (k, &j) in layout.x_upper.iter().enumerate() {
-            z_upper[j] = ws.it.zu[k];
+        for b in layout.bounds().filter(|b| !b.on_slack) {
+            let z = if b.lower { &mut z_lower } else { &mut z_upper };
+            z[b.index] = b.mult(&ws.it);
         }
         // ws.jty holds Jᵀy at the final point (kept current by `update_residuals`).
         for j in 0..n {

@@ -183,17 +183,9 @@ impl<K: KktSolver> Iteration<K> {
             let clamp = |z: &mut f64, d: f64| {
                 *z = z.min(ks * mu / d).max(mu / (ks * d));
             };
-            for (k, &j) in layout.x_lower.iter().enumerate() {
-                clamp(&mut ws.it.zl[k], ws.it.x[j] - layout.x_l[j]);
-            }
-            for (k, &j) in layout.x_upper.iter().enumerate() {
-                clamp(&mut ws.it.zu[k], layout.x_u[j] - ws.it.x[j]);
-            }
-            for (k, &sk) in layout.s_lower.iter().enumerate() {
-                clamp(&mut ws.it.vl[k], ws.it.s[sk] - layout.s_l(sk));
-            }
-            for (k, &sk) in layout.s_upper.iter().enumerate() {
-                clamp(&mut ws.it.vu[k], layout.s_u(sk) - ws.it.s[sk]);
+            for b in layout.bounds() {
+                let d = b.distance_at(&ws.it);
+                clamp(b.mult_mut(&mut ws.it), d);
             }
         }
         let ws = &mut self.ws;
@@ -300,28 +292,10 @@ pub(crate) fn fraction_to_boundary_primal(
     tau: f64,
 ) -> f64 {
     let mut alpha = 1.0f64;
-    for &j in &layout.x_lower {
-        let d = dir.x[j];
+    for b in layout.bounds() {
+        let d = b.step_of(dir);
         if d < 0.0 {
-            alpha = alpha.min(-tau * (it.x[j] - layout.x_l[j]) / d);
-        }
-    }
-    for &j in &layout.x_upper {
-        let d = dir.x[j];
-        if d > 0.0 {
-            alpha = alpha.min(tau * (layout.x_u[j] - it.x[j]) / d);
-        }
-    }
-    for &k in &layout.s_lower {
-        let d = dir.s[k];
-        if d < 0.0 {
-            alpha = alpha.min(-tau * (it.s[k] - layout.s_l(k)) / d);
-        }
-    }
-    for &k in &layout.s_upper {
-        let d = dir.s[k];
-        if d > 0.0 {
-            alpha = alpha.min(tau * (layout.s_u(k) - it.s[k]) / d);
+            alpha = alpha.min(-tau * b.distance_at(it) / d);
         }
     }
     alpha

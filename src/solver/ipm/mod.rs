@@ -40,6 +40,8 @@
 //!   Armijo and second-order corrections); κ_σ safeguard of the bound multipliers. It
 //!   reaches the restoration phase only through a narrow trait.
 //! - `restoration`: the ℓ1 feasibility restoration phase, solved by the same iteration.
+//! - `bounds`: the finite bounds of the variables and slacks walked as one list (distance,
+//!   sign of the step, multiplier), which every part above uses.
 //! - [`log`]: [`IterationRecord`], one row of IPOPT's iteration log.
 //!
 //! Sign convention (that of [`crate::nlp`]): `∇f + Jᵀy − z_L + z_U = 0` at a
@@ -62,6 +64,7 @@
 mod algebra;
 mod assembly;
 mod barrier;
+mod bounds;
 mod constants;
 mod direction;
 mod error;

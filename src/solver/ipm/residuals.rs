@@ -58,20 +58,12 @@ pub(crate) fn lagrangian_gradients(
             grad[j] + jty[j]
         };
     }
-    for (k, &j) in layout.x_lower.iter().enumerate() {
-        lag_x[j] -= it.zl[k];
-    }
-    for (k, &j) in layout.x_upper.iter().enumerate() {
-        lag_x[j] += it.zu[k];
-    }
     for (k, &i) in layout.slack_row.iter().enumerate() {
         lag_s[k] = -it.y[i];
     }
-    for (k, &sk) in layout.s_lower.iter().enumerate() {
-        lag_s[sk] -= it.vl[k];
-    }
-    for (k, &sk) in layout.s_upper.iter().enumerate() {
-        lag_s[sk] += it.vu[k];
+    for b in layout.bounds() {
+        let lag = if b.on_slack { &mut *lag_s } else { &mut *lag_x };
+        lag[b.index] -= b.sign() * b.mult(it);
     }
 }
 
@@ -81,11 +73,9 @@ pub(crate) fn bound_pairs<'a>(
     layout: &'a Layout,
     it: &'a Iterate,
 ) -> impl Iterator<Item = (f64, f64)> + 'a {
-    let xl = (layout.x_lower.iter().zip(&it.zl)).map(|(&j, &z)| (it.x[j] - layout.x_l[j], z));
-    let xu = (layout.x_upper.iter().zip(&it.zu)).map(|(&j, &z)| (layout.x_u[j] - it.x[j], z));
-    let sl = (layout.s_lower.iter().zip(&it.vl)).map(|(&k, &v)| (it.s[k] - layout.s_l(k), v));
-    let su = (layout.s_upper.iter().zip(&it.vu)).map(|(&k, &v)| (layout.s_u(k) - it.s[k], v));
-    xl.chain(xu).chain(sl).chain(su)
+    layout
+        .bounds()
+        .map(move |b| (b.distance_at(it), b.mult(it)))
 }
 
 /// max |(x − x_L) z_L − μ|, … over all finite bounds of variables and slacks.
@@ -164,43 +154,13 @@ pub(crate) fn barrier_objective(layout: &Layout, f: f64, x: &[f64], s: &[f64], m
     let mut phi = f;
     let mut logs = 0.0;
     let mut damp = 0.0;
-    for &j in &layout.x_lower {
-        let d = x[j] - layout.x_l[j];
+    for b in layout.bounds() {
+        let d = b.distance(b.of(x, s));
         if d <= 0.0 {
             return f64::INFINITY;
         }
         logs += d.ln();
-        if !layout.x_u[j].is_finite() {
-            damp += d;
-        }
-    }
-    for &j in &layout.x_upper {
-        let d = layout.x_u[j] - x[j];
-        if d <= 0.0 {
-            return f64::INFINITY;
-        }
-        logs += d.ln();
-        if !layout.x_l[j].is_finite() {
-            damp += d;
-        }
-    }
-    for &k in &layout.s_lower {
-        let d = s[k] - layout.s_l(k);
-        if d <= 0.0 {
-            return f64::INFINITY;
-        }
-        logs += d.ln();
-        if !layout.s_u(k).is_finite() {
-            damp += d;
-        }
-    }
-    for &k in &layout.s_upper {
-        let d = layout.s_u(k) - s[k];
-        if d <= 0.0 {
-            return f64::INFINITY;
-        }
-        logs += d.ln();
-        if !layout.s_l(k).is_finite() {
+        if !b.two_sided {
             damp += d;
         }
     }
@@ -219,28 +179,12 @@ pub(crate) fn barrier_gradient(
     phi_s: &mut [f64],
 ) {
     phi_s.fill(0.0);
-    for &j in &layout.x_lower {
-        phi_x[j] -= mu / (x[j] - layout.x_l[j]);
-        if !layout.x_u[j].is_finite() {
-            phi_x[j] += KAPPA_D * mu;
-        }
-    }
-    for &j in &layout.x_upper {
-        phi_x[j] += mu / (layout.x_u[j] - x[j]);
-        if !layout.x_l[j].is_finite() {
-            phi_x[j] -= KAPPA_D * mu;
-        }
-    }
-    for &k in &layout.s_lower {
-        phi_s[k] -= mu / (s[k] - layout.s_l(k));
-        if !layout.s_u(k).is_finite() {
-            phi_s[k] += KAPPA_D * mu;
-        }
-    }
-    for &k in &layout.s_upper {
-        phi_s[k] += mu / (layout.s_u(k) - s[k]);
-        if !layout.s_l(k).is_finite() {
-            phi_s[k] -= KAPPA_D * mu;
+    for b in layout.bounds() {
+        let d = b.distance(b.of(x, s));
+        let phi = if b.on_slack { &mut *phi_s } else { &mut *phi_x };
+        phi[b.index] -= b.sign() * (mu / d);
+        if !b.two_sided {
+            phi[b.index] += b.sign() * (KAPPA_D * mu);
         }
     }
 }

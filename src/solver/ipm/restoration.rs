@@ -262,11 +262,9 @@ impl<K: KktSolver> Restoration<K> {
         b.x0[..n].copy_from_slice(&it.x);
         b.zl0.fill(0.0);
         b.zu0.fill(0.0);
-        for (k, &j) in layout.x_lower.iter().enumerate() {
-            b.zl0[j] = it.zl[k].min(RHO);
-        }
-        for (k, &j) in layout.x_upper.iter().enumerate() {
-            b.zu0[j] = it.zu[k].min(RHO);
+        for bound in layout.bounds().filter(|b| !b.on_slack) {
+            let z0 = if bound.lower { &mut b.zl0 } else { &mut b.zu0 };
+            z0[bound.index] = bound.mult(it).min(RHO);
         }
         for i in 0..m {
             let c = entry.c[i];
@@ -424,21 +422,9 @@ impl<K: KktSolver> RestorationPhase for Restoration<K> {
 /// bound-multiplier parts of `dz`.
 fn bound_multiplier_step(layout: &Layout, from: &Iterate, to: &Iterate, dz: &mut Iterate, mu: f64) {
     let step = |z: f64, s_from: f64, s_to: f64| (mu - z * (s_to - s_from)) / s_from - z;
-    for (k, &j) in layout.x_lower.iter().enumerate() {
-        let (a, b) = (from.x[j] - layout.x_l[j], to.x[j] - layout.x_l[j]);
-        dz.zl[k] = step(from.zl[k], a, b);
-    }
-    for (k, &j) in layout.x_upper.iter().enumerate() {
-        let (a, b) = (layout.x_u[j] - from.x[j], layout.x_u[j] - to.x[j]);
-        dz.zu[k] = step(from.zu[k], a, b);
-    }
-    for (k, &i) in layout.s_lower.iter().enumerate() {
-        let (a, b) = (from.s[i] - layout.s_l(i), to.s[i] - layout.s_l(i));
-        dz.vl[k] = step(from.vl[k], a, b);
-    }
-    for (k, &i) in layout.s_upper.iter().enumerate() {
-        let (a, b) = (layout.s_u(i) - from.s[i], layout.s_u(i) - to.s[i]);
-        dz.vu[k] = step(from.vu[k], a, b);
+    for b in layout.bounds() {
+        let (s_from, s_to) = (b.distance_at(from), b.distance_at(to));
+        *b.mult_mut(dz) = step(b.mult(from), s_from, s_to);
     }
 }
 
