@@ -135,8 +135,10 @@ pub struct SolveArgs {
     /// `--ipopt-option linear_solver=NAME`).
     #[arg(long, value_enum)]
     pub linear_solver: Option<LinearSolverChoice>,
-    /// Extra IPOPT option NAME=VALUE (repeatable; integers, numbers or strings), e.g.
-    /// `--ipopt-option linear_solver=mumps`. Only with `--solver ipopt`.
+    /// Extra IPOPT option NAME=VALUE (repeatable), e.g. `--ipopt-option linear_solver=mumps`.
+    /// VALUE is an integer option's value if it is an integer (`max_iter=100`), a numeric
+    /// option's if it has a decimal point or an exponent (`tol=1.0`, `tol=1e-9`: IPOPT
+    /// refuses `tol=1`), and a string otherwise. Only with `--solver ipopt`.
     #[arg(long = "ipopt-option", value_name = "NAME=VALUE")]
     pub ipopt_options: Vec<String>,
     /// Also draw the figures next to each solution file (as `hopper plot` does).

@@ -17,7 +17,9 @@ pub enum IpoptError {
         reason: String,
     },
     /// IPOPT refused an option (unknown name, wrong type or value out of range).
-    #[error("IPOPT rejected option `{name}` = {value} (unknown name, wrong type or out of range)")]
+    #[error(
+        "IPOPT rejected option `{name}` = {value} (unknown name, wrong type or out of range; a numeric option's value needs a decimal point or an exponent, as in 1.0)"
+    )]
     OptionRejected {
         /// IPOPT's option name.
         name: String,
