@@ -353,7 +353,14 @@ fn adaptive_barrier_update_without_bounds_is_the_monotone_rule() {
     assert_eq!(log, solve_logged(&p, IpmOptions::default()).1);
 }
 
-fn rosenbrock() -> Problem {
+/// An unconstrained problem in two variables with the Hessian entries `hess` (test helper).
+fn unconstrained(
+    x0: [f64; 2],
+    f: Box<ScalarFn>,
+    grad: Box<VectorFn>,
+    hess: SparsityPattern,
+    hess_v: Box<HessianFn>,
+) -> Problem {
     Problem {
         n: 2,
         m: 0,
@@ -361,22 +368,32 @@ fn rosenbrock() -> Problem {
         x_u: vec![f64::INFINITY; 2],
         g_l: vec![],
         g_u: vec![],
-        x0: vec![-1.2, 1.0],
-        f: Box::new(|x| 100.0 * (x[1] - x[0] * x[0]).powi(2) + (1.0 - x[0]).powi(2)),
-        grad: Box::new(|x, g| {
-            g[0] = -400.0 * x[0] * (x[1] - x[0] * x[0]) - 2.0 * (1.0 - x[0]);
-            g[1] = 200.0 * (x[1] - x[0] * x[0]);
-        }),
+        x0: x0.to_vec(),
+        f,
+        grad,
         g: Box::new(|_, _| {}),
         jac: SparsityPattern::default(),
         jac_v: Box::new(|_, _| {}),
-        hess: lower_pattern(2),
-        hess_v: Box::new(|x, s, _, v| {
+        hess,
+        hess_v,
+    }
+}
+
+fn rosenbrock() -> Problem {
+    unconstrained(
+        [-1.2, 1.0],
+        Box::new(|x| 100.0 * (x[1] - x[0] * x[0]).powi(2) + (1.0 - x[0]).powi(2)),
+        Box::new(|x, g| {
+            g[0] = -400.0 * x[0] * (x[1] - x[0] * x[0]) - 2.0 * (1.0 - x[0]);
+            g[1] = 200.0 * (x[1] - x[0] * x[0]);
+        }),
+        lower_pattern(2),
+        Box::new(|x, s, _, v| {
             v[0] = s * (1200.0 * x[0] * x[0] - 400.0 * x[1] + 2.0);
             v[1] = s * (-400.0 * x[0]);
             v[2] = s * 200.0;
         }),
-    }
+    )
 }
 
 #[test]
@@ -570,28 +587,19 @@ fn nonconvex_problem_uses_inertia_correction() {
 /// start W = diag(1, −0.97) has the wrong inertia, but the Newton step d = −W⁻¹∇f has
 /// positive curvature, dᵀWd = 0.980 ‖d‖².
 fn saddle() -> Problem {
-    Problem {
-        n: 2,
-        m: 0,
-        x_l: vec![f64::NEG_INFINITY; 2],
-        x_u: vec![f64::INFINITY; 2],
-        g_l: vec![],
-        g_u: vec![],
-        x0: vec![1.0, 0.1],
-        f: Box::new(|x| 0.5 * x[0] * x[0] - 0.5 * x[1] * x[1] + 0.25 * x[1].powi(4)),
-        grad: Box::new(|x, g| {
+    unconstrained(
+        [1.0, 0.1],
+        Box::new(|x| 0.5 * x[0] * x[0] - 0.5 * x[1] * x[1] + 0.25 * x[1].powi(4)),
+        Box::new(|x, g| {
             g[0] = x[0];
             g[1] = -x[1] + x[1].powi(3);
         }),
-        g: Box::new(|_, _| {}),
-        jac: SparsityPattern::default(),
-        jac_v: Box::new(|_, _| {}),
-        hess: pattern(&[(0, 0), (1, 1)]),
-        hess_v: Box::new(|x, s, _, v| {
+        pattern(&[(0, 0), (1, 1)]),
+        Box::new(|x, s, _, v| {
             v[0] = s;
             v[1] = s * (-1.0 + 3.0 * x[1] * x[1]);
         }),
-    }
+    )
 }
 
 #[test]
