@@ -637,6 +637,62 @@ fn curvature_test_keeps_a_direction_of_positive_curvature() {
     ));
 }
 
+/// A KKT solver that refuses every matrix after its first `good` factorizations with a
+/// structural error (as a dimension mismatch or a failed analysis would).
+#[derive(Debug)]
+struct Refusing {
+    inner: hopper::solver::ipm::kkt::SparseLdl,
+    good: usize,
+}
+
+impl hopper::solver::ipm::kkt::KktSolver for Refusing {
+    fn new(
+        pattern: &hopper::solver::ipm::kkt::KktPattern,
+    ) -> Result<Self, hopper::solver::ipm::kkt::KktError> {
+        Ok(Self {
+            inner: hopper::solver::ipm::kkt::SparseLdl::new(pattern)?,
+            good: 3,
+        })
+    }
+    fn factor(
+        &mut self,
+        values: &[f64],
+    ) -> Result<hopper::solver::ipm::kkt::Inertia, hopper::solver::ipm::kkt::KktError> {
+        if self.good == 0 {
+            return Err(hopper::solver::ipm::kkt::KktError::Analysis(
+                "refused for the test".into(),
+            ));
+        }
+        self.good -= 1;
+        self.inner.factor(values)
+    }
+    fn solve(&mut self, rhs: &mut [f64]) -> Result<f64, hopper::solver::ipm::kkt::KktError> {
+        self.inner.solve(rhs)
+    }
+    fn set_refinement_shift(
+        &mut self,
+        shift: &[f64],
+    ) -> Result<(), hopper::solver::ipm::kkt::KktError> {
+        self.inner.set_refinement_shift(shift)
+    }
+}
+
+#[test]
+fn a_kkt_solver_that_refuses_its_matrix_ends_the_solve() {
+    // Not a singular matrix: no perturbation, no restoration phase, a numerical failure
+    // at the iteration where it happened.
+    let p = hs071();
+    let mut solver: IpmSolver<Refusing> =
+        IpmSolver::new(&p, IpmOptions::default()).expect("valid problem");
+    let mut log = Vec::new();
+    let r = solver
+        .solve(&p, None, Some(&mut |rec: &IterationRecord| log.push(*rec)))
+        .expect("matching problem");
+    assert_eq!(r.status, SolveStatus::NumericalFailure);
+    assert!(r.iterations <= 3, "{} iterations", r.iterations);
+    assert!(log.iter().all(|rec| !rec.restoration));
+}
+
 #[test]
 fn warm_start_from_the_solution_is_quick() {
     let p = hs071();

@@ -14,7 +14,8 @@ impl<K: KktSolver> Iteration<K> {
     /// Assembles and factors the KKT matrix with IPOPT's inertia correction (Algorithm
     /// IC), then computes the full search direction of the barrier problem for `st.mu`
     /// into `ws.dir`. Returns δ_w, or `None` if no perturbation gives the right inertia
-    /// (the restoration phase is next).
+    /// (the restoration phase is next) or if the KKT solver refused the matrix
+    /// (`st.kkt_failed`: the solve ends as a numerical failure).
     pub(crate) fn direction(&mut self, st: &mut State) -> Option<f64> {
         let mu = st.mu;
         self.direction_for(st, mu)
@@ -50,8 +51,12 @@ impl<K: KktSolver> Iteration<K> {
         let mut attempt = 0usize;
         st.factorizations_step = 0;
         self.ws.refinements = 0;
+        st.kkt_failed = false;
         loop {
-            let inertia = self.factor_with(delta_w, delta_c);
+            let Some(inertia) = self.factor_with(delta_w, delta_c) else {
+                st.kkt_failed = true;
+                return None;
+            };
             st.factorizations_step += 1;
             st.delta_c_step = delta_c;
             let mut singular = inertia.zero > 0;
@@ -188,8 +193,9 @@ impl<K: KktSolver> Iteration<K> {
     }
 
     /// Sets the diagonal for (δ_w, δ_c) and factors (which makes the solves refine against
-    /// the factored matrix itself again).
-    fn factor_with(&mut self, delta_w: f64, delta_c: f64) -> Inertia {
+    /// the factored matrix itself again). `None` if the KKT solver refused the matrix (a
+    /// structural error, not a singular matrix: singularity is in the inertia).
+    fn factor_with(&mut self, delta_w: f64, delta_c: f64) -> Option<Inertia> {
         let layout = &self.layout;
         let ws = &mut self.ws;
         for j in 0..layout.n {
@@ -213,14 +219,7 @@ impl<K: KktSolver> Iteration<K> {
         }
         let values = self.asm.with_diagonal(&ws.diag_x, &ws.diag_c);
         self.linear.set_hessian_perturbation(delta_w);
-        match self.linear.factor(values) {
-            Ok(i) => i,
-            Err(_) => Inertia {
-                positive: 0,
-                negative: 0,
-                zero: layout.n + layout.m,
-            },
-        }
+        self.linear.factor(values).ok()
     }
 
     /// Solves for the search direction with the current factorization. With `soc`, the

@@ -253,6 +253,7 @@ impl<K: KktSolver> Iteration<K> {
             theta_max: 1e4 * theta0.max(1.0),
             theta_min: 1e-4 * theta0.max(1.0),
             delta_w_last: 0.0,
+            kkt_failed: false,
             delta_c_step: 0.0,
             factorizations_step: 0,
             iter: 0,
@@ -347,6 +348,7 @@ impl<K: KktSolver> Iteration<K> {
                         return (Outcome::NumericalFailure, st.iter);
                     }
                 }
+                _ if st.kkt_failed => return (Outcome::NumericalFailure, st.iter),
                 _ => {
                     if let Err(o) = self.restore(nlp, &mut st, callback, iter_offset, phase) {
                         return (o, st.iter);
