@@ -69,10 +69,7 @@ impl<K: KktSolver> Iteration<K> {
                 if delta_c > 0.0 && self.set_refinement_shift(delta_c) {
                     match self.solve_direction(rhs_mu, false) {
                         Some(ratio) if ratio <= MAX_RESIDUAL_RATIO => {
-                            if delta_w > 0.0 {
-                                st.delta_w_last = delta_w;
-                            }
-                            return Some(delta_w);
+                            return Some(accept(st, delta_w));
                         }
                         _ => {
                             self.set_refinement_shift(0.0);
@@ -80,12 +77,7 @@ impl<K: KktSolver> Iteration<K> {
                     }
                 }
                 match self.solve_direction(rhs_mu, false) {
-                    Some(ratio) if ratio <= MAX_RESIDUAL_RATIO => {
-                        if delta_w > 0.0 {
-                            st.delta_w_last = delta_w;
-                        }
-                        return Some(delta_w);
-                    }
+                    Some(ratio) if ratio <= MAX_RESIDUAL_RATIO => return Some(accept(st, delta_w)),
                     _ => singular = true,
                 }
             }
@@ -97,10 +89,7 @@ impl<K: KktSolver> Iteration<K> {
                 && ratio <= MAX_RESIDUAL_RATIO
                 && self.sufficient_curvature(delta_w)
             {
-                if delta_w > 0.0 {
-                    st.delta_w_last = delta_w;
-                }
-                return Some(delta_w);
+                return Some(accept(st, delta_w));
             }
             if attempt == 0 {
                 if singular {
@@ -271,6 +260,15 @@ impl<K: KktSolver> Iteration<K> {
         }
         Some(ratio)
     }
+}
+
+/// Takes δ_w for the direction: remembers it for the next matrix where it is positive
+/// (Algorithm IC's δ_w^last) and returns it.
+fn accept(st: &mut State, delta_w: f64) -> f64 {
+    if delta_w > 0.0 {
+        st.delta_w_last = delta_w;
+    }
+    delta_w
 }
 
 /// The inertia the reduced KKT matrix must have: n positive, m negative.
