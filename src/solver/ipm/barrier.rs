@@ -26,6 +26,7 @@
 
 use super::algebra::dot;
 use super::constants::MAX_RESIDUAL_RATIO;
+use super::direction::NoDirection;
 use super::iterate::Iterate;
 use super::iteration::Iteration;
 use super::kkt::KktSolver;
@@ -141,7 +142,11 @@ impl<K: KktSolver> Iteration<K> {
     /// it, μ = σ · (average complementarity) with σ minimizing the quality function, and
     /// `ws.dir` their combination for that μ. Sets `st.mu` and `st.tau` and resets the
     /// filter; returns δ_w like [`direction`](Self::direction).
-    pub(crate) fn free_mu_direction(&mut self, st: &mut State, err: &Errors) -> Option<f64> {
+    pub(crate) fn free_mu_direction(
+        &mut self,
+        st: &mut State,
+        err: &Errors,
+    ) -> Result<f64, NoDirection> {
         let delta_w = self.direction_for(st, 0.0)?;
         let avg = average_complementarity(&self.layout, &self.ws.it);
         {
@@ -151,7 +156,7 @@ impl<K: KktSolver> Iteration<K> {
         self.set_barrier_gradient(avg);
         match self.solve_direction(avg, false) {
             Some(ratio) if ratio <= MAX_RESIDUAL_RATIO => {}
-            _ => return None,
+            _ => return Err(NoDirection::Inertia),
         }
         {
             let ws = &mut self.ws;
@@ -169,7 +174,7 @@ impl<K: KktSolver> Iteration<K> {
         st.mu = mu;
         self.set_barrier_gradient(mu);
         self.ws.filter.clear();
-        Some(delta_w)
+        Ok(delta_w)
     }
 
     /// IPOPT's `QualityFunctionMuOracle::CalculateMu`: the σ of the golden-section search

@@ -13,10 +13,8 @@ use super::workspace::State;
 impl<K: KktSolver> Iteration<K> {
     /// Assembles and factors the KKT matrix with IPOPT's inertia correction (Algorithm
     /// IC), then computes the full search direction of the barrier problem for `st.mu`
-    /// into `ws.dir`. Returns δ_w, or `None` if no perturbation gives the right inertia
-    /// (the restoration phase is next) or if the KKT solver refused the matrix
-    /// (`st.kkt_failed`: the solve ends as a numerical failure).
-    pub(crate) fn direction(&mut self, st: &mut State) -> Option<f64> {
+    /// into `ws.dir`. Returns δ_w, or why there is no direction.
+    pub(crate) fn direction(&mut self, st: &mut State) -> Result<f64, NoDirection> {
         let mu = st.mu;
         self.direction_for(st, mu)
     }
@@ -25,7 +23,11 @@ impl<K: KktSolver> Iteration<K> {
     /// right-hand side (the barrier gradient and the bound multipliers' step); the
     /// constraint perturbation δ_c is that of `st.mu`. The direction is affine in
     /// `rhs_mu`, which the adaptive barrier update uses.
-    pub(crate) fn direction_for(&mut self, st: &mut State, rhs_mu: f64) -> Option<f64> {
+    pub(crate) fn direction_for(
+        &mut self,
+        st: &mut State,
+        rhs_mu: f64,
+    ) -> Result<f64, NoDirection> {
         let (n, m) = (self.layout.n, self.layout.m);
         let mu = st.mu;
         {
@@ -51,11 +53,9 @@ impl<K: KktSolver> Iteration<K> {
         let mut attempt = 0usize;
         st.factorizations_step = 0;
         self.ws.refinements = 0;
-        st.kkt_failed = false;
         loop {
             let Some(inertia) = self.factor_with(delta_w, delta_c) else {
-                st.kkt_failed = true;
-                return None;
+                return Err(NoDirection::KktRefused);
             };
             st.factorizations_step += 1;
             st.delta_c_step = delta_c;
@@ -69,7 +69,7 @@ impl<K: KktSolver> Iteration<K> {
                 if delta_c > 0.0 && self.set_refinement_shift(delta_c) {
                     match self.solve_direction(rhs_mu, false) {
                         Some(ratio) if ratio <= MAX_RESIDUAL_RATIO => {
-                            return Some(accept(st, delta_w));
+                            return Ok(accept(st, delta_w));
                         }
                         _ => {
                             self.set_refinement_shift(0.0);
@@ -77,7 +77,7 @@ impl<K: KktSolver> Iteration<K> {
                     }
                 }
                 match self.solve_direction(rhs_mu, false) {
-                    Some(ratio) if ratio <= MAX_RESIDUAL_RATIO => return Some(accept(st, delta_w)),
+                    Some(ratio) if ratio <= MAX_RESIDUAL_RATIO => return Ok(accept(st, delta_w)),
                     _ => singular = true,
                 }
             }
@@ -89,7 +89,7 @@ impl<K: KktSolver> Iteration<K> {
                 && ratio <= MAX_RESIDUAL_RATIO
                 && self.sufficient_curvature(delta_w)
             {
-                return Some(accept(st, delta_w));
+                return Ok(accept(st, delta_w));
             }
             if attempt == 0 {
                 if singular {
@@ -110,7 +110,7 @@ impl<K: KktSolver> Iteration<K> {
                     KAPPA_W_PLUS
                 };
                 if delta_w > DELTA_W_MAX {
-                    return None;
+                    return Err(NoDirection::Inertia);
                 }
             }
             attempt += 1;
@@ -260,6 +260,17 @@ impl<K: KktSolver> Iteration<K> {
         }
         Some(ratio)
     }
+}
+
+/// Why [`Iteration::direction`] has no direction.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum NoDirection {
+    /// No perturbation gave the right inertia, or the solve with the factorization failed:
+    /// the restoration phase is next.
+    Inertia,
+    /// The KKT solver refused the matrix (a structural error such as wrong dimensions or a
+    /// failed analysis, not a singular matrix): the solve ends as a numerical failure.
+    KktRefused,
 }
 
 /// Takes δ_w for the direction: remembers it for the next matrix where it is positive

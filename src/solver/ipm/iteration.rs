@@ -15,6 +15,7 @@ use super::IpmError;
 use super::algebra::{all_finite, inf_norm, residual_l1};
 use super::assembly::KktAssembly;
 use super::constants::{GAMMA_PHI, GAMMA_THETA};
+use super::direction::NoDirection;
 use super::filter::Filter;
 use super::iterate::Iterate;
 use super::kkt::KktSolver;
@@ -253,7 +254,6 @@ impl<K: KktSolver> Iteration<K> {
             theta_max: 1e4 * theta0.max(1.0),
             theta_min: 1e-4 * theta0.max(1.0),
             delta_w_last: 0.0,
-            kkt_failed: false,
             delta_c_step: 0.0,
             factorizations_step: 0,
             iter: 0,
@@ -318,10 +318,15 @@ impl<K: KktSolver> Iteration<K> {
             // Search direction with inertia correction (in the adaptive free mode with
             // the choice of μ), then the line search; the restoration phase where either
             // fails.
-            let delta_w = if free_mu {
+            let direction = if free_mu {
                 self.free_mu_direction(&mut st, &err)
             } else {
                 self.direction(&mut st)
+            };
+            let delta_w = match direction {
+                Ok(delta_w) => Some(delta_w),
+                Err(NoDirection::Inertia) => None,
+                Err(NoDirection::KktRefused) => return (Outcome::NumericalFailure, st.iter),
             };
             let step = match delta_w {
                 Some(_) => self.line_search(nlp, &st),
@@ -348,7 +353,6 @@ impl<K: KktSolver> Iteration<K> {
                         return (Outcome::NumericalFailure, st.iter);
                     }
                 }
-                _ if st.kkt_failed => return (Outcome::NumericalFailure, st.iter),
                 _ => {
                     if let Err(o) = self.restore(nlp, &mut st, callback, iter_offset, phase) {
                         return (o, st.iter);

@@ -100,9 +100,6 @@ pub(crate) struct State {
     pub delta_w_last: f64,
     /// δ_c of the last direction (0 if none).
     pub delta_c_step: f64,
-    /// Whether the KKT solver refused the last matrix (a structural error: wrong
-    /// dimensions, or an analysis it could not complete), as opposed to finding it singular.
-    pub kkt_failed: bool,
     /// KKT factorizations of the last direction.
     pub factorizations_step: usize,
     pub iter: usize,
