@@ -142,8 +142,8 @@ impl<K: KktSolver> Iteration<K> {
                 norm2 += d * d;
             }
         }
-        for (k, &d) in ws.dir.s.iter().enumerate() {
-            curv += (ws.d_s[k] + delta_w) * d * d;
+        for (&d, &sigma) in ws.dir.s.iter().zip(&ws.d_s) {
+            curv += (sigma + delta_w) * d * d;
             norm2 += d * d;
         }
         curv >= self.options.neg_curv_test_tol * norm2
