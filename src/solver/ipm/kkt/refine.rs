@@ -42,26 +42,29 @@ pub(crate) fn set_dual_entries(reg: &mut [f64], dual: impl Iterator<Item = bool>
 /// The largest absolute entry of every row (both triangles) into `row_max`; returns the
 /// largest entry overall.
 pub(crate) fn row_max(pattern: &KktPattern, values: &[f64], row_max: &mut [f64]) -> f64 {
-    fold_row_max(pattern, row_max, |p, _, _| values[p])
+    fold_row_max(pattern, values, row_max, |x, _, _| x)
 }
 
-/// The largest absolute value of `entry(slot, row, col)` over every row (both triangles of
-/// the symmetric pattern) into `row_max`; returns the largest overall. `entry` is called
-/// once per stored entry, column by column.
+/// The largest absolute value of `entry(value, row, col)` over every row (both triangles of
+/// the symmetric pattern) into `row_max`, for the stored `values` of `pattern`; returns the
+/// largest overall. `entry` is called once per stored entry, column by column and in each
+/// column by ascending row, with `col` the column's index.
 fn fold_row_max(
     pattern: &KktPattern,
+    values: &[f64],
     row_max: &mut [f64],
-    mut entry: impl FnMut(usize, usize, usize) -> f64,
+    mut entry: impl FnMut(f64, usize, usize) -> f64,
 ) -> f64 {
     row_max.fill(0.0);
     let (ptr, rows) = (pattern.col_ptr(), pattern.row_idx());
+    let values = &values[..rows.len()];
     let mut all = 0.0f64;
     // Plain comparisons (not f64::max): NaN entries are caught by the factorization.
     for j in 0..pattern.dim() {
         let mut col = 0.0f64;
         let range = ptr[j]..ptr[j + 1];
-        for (p, &i) in range.clone().zip(&rows[range]) {
-            let a = entry(p, i, j).abs();
+        for (&v, &i) in values[range.clone()].iter().zip(&rows[range]) {
+            let a = entry(v, i, j).abs();
             if a > row_max[i] {
                 row_max[i] = a;
             }
@@ -282,8 +285,8 @@ impl Equilibrated {
         if self.mode == Equilibration::Ruiz {
             for _ in 0..RUIZ_MAX_PASSES {
                 let scale = &self.scale;
-                fold_row_max(pattern, row_max_buf, |p, i, j| {
-                    values[p] * scale[i] * scale[j]
+                fold_row_max(pattern, values, row_max_buf, |v, i, j| {
+                    v * scale[i] * scale[j]
                 });
                 let balanced = row_max_buf
                     .iter()
@@ -313,9 +316,11 @@ impl Equilibrated {
         row_max: &mut [f64],
     ) -> f64 {
         let scale = &self.scale;
-        fold_row_max(pattern, row_max, |p, i, j| {
-            let x = values[p] * scale[i] * scale[j];
-            scaled[p] = x;
+        let mut slot = 0;
+        fold_row_max(pattern, values, row_max, |v, i, j| {
+            let x = v * scale[i] * scale[j];
+            scaled[slot] = x;
+            slot += 1;
             x
         })
     }

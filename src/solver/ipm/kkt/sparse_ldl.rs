@@ -29,23 +29,35 @@ struct Symbolic {
     pattern: KktPattern,
     /// `fwd[new] = old`.
     fwd: Vec<usize>,
-    /// L by columns: rows `l_row[q]` for `l_ptr[j] ≤ q < l_ptr[j+1]`, ascending.
+    /// L by columns: rows `l_row[q]` for `l_ptr[j] ≤ q < l_ptr[j+1]`, ascending. The index
+    /// arrays of the numeric work are 32-bit (half the memory traffic of the sweeps).
     l_ptr: Vec<usize>,
-    l_row: Vec<usize>,
+    l_row: Vec<u32>,
     /// Pattern of every row of L (strictly lower, ascending): columns `r_col[q]` for
     /// `r_ptr[k] ≤ q < r_ptr[k+1]`, with values `Factor::row_val[q]` (L by rows as well,
     /// what the forward substitution reads).
     r_ptr: Vec<usize>,
-    r_col: Vec<usize>,
+    r_col: Vec<u32>,
     /// Permuted upper-triangular columns: for column k, entries `a_ptr[k]..a_ptr[k+1]`
     /// with permuted row `a_row[p]` (< k) and source slot `a_src[p]`.
     a_ptr: Vec<usize>,
-    a_row: Vec<usize>,
-    a_src: Vec<usize>,
+    a_row: Vec<u32>,
+    a_src: Vec<u32>,
     /// Source slot of the diagonal of every permuted column.
     a_diag: Vec<usize>,
     /// The slot in `Factor::l_val` of every entry of L's row pattern (`r_col`).
-    r_pos: Vec<usize>,
+    r_pos: Vec<u32>,
+}
+
+/// `v` as 32-bit indices.
+///
+/// # Errors
+/// [`KktError::Analysis`] naming `what` if an entry does not fit.
+fn narrow(v: Vec<usize>, what: &str) -> Result<Vec<u32>, KktError> {
+    v.into_iter()
+        .map(|i| u32::try_from(i))
+        .collect::<Result<_, _>>()
+        .map_err(|_| KktError::Analysis(format!("{what} exceeds 32-bit indices")))
 }
 
 /// The numeric factor.
@@ -91,7 +103,7 @@ impl SparseLdl {
         let sym = &self.sym;
         (0..self.f.d.len())
             .flat_map(|k| sym.r_ptr[k]..sym.r_ptr[k + 1])
-            .map(|q| sym.r_pos[q] - sym.l_ptr[sym.r_col[q]] + 1)
+            .map(|q| sym.r_pos[q] as usize - sym.l_ptr[sym.r_col[q] as usize] + 1)
             .sum()
     }
 
@@ -290,14 +302,14 @@ impl Symbolic {
             pattern: pattern.clone(),
             fwd,
             l_ptr,
-            l_row,
+            l_row: narrow(l_row, "the factor's row indices")?,
             r_ptr,
-            r_col,
+            r_col: narrow(r_col, "the factor's column indices")?,
             a_ptr,
-            a_row,
-            a_src,
+            a_row: narrow(a_row, "the matrix's row indices")?,
+            a_src: narrow(a_src, "the matrix's entries")?,
             a_diag,
-            r_pos,
+            r_pos: narrow(r_pos, "the factor's entries")?,
         })
     }
 }
@@ -334,17 +346,11 @@ impl Factor {
 
 /// `y[k] −= Σ vals[q] y[idx[q]]` over the entries `range`, accumulated in their order.
 #[inline]
-fn subtract_dot(
-    y: &mut [f64],
-    k: usize,
-    range: std::ops::Range<usize>,
-    idx: &[usize],
-    vals: &[f64],
-) {
+fn subtract_dot(y: &mut [f64], k: usize, range: std::ops::Range<usize>, idx: &[u32], vals: &[f64]) {
     let (idx, vals) = (&idx[range.clone()], &vals[range]);
     let mut acc = y[k];
     for (&j, &l) in idx.iter().zip(vals) {
-        acc -= l * y[j];
+        acc -= l * y[j as usize];
     }
     y[k] = acc;
 }
@@ -403,18 +409,18 @@ impl KktSolver for SparseLdl {
         for k in 0..n {
             // Scatter column k of the permuted upper triangle.
             for p in a_ptr[k]..a_ptr[k + 1] {
-                x[a_row[p]] = values[a_src[p]];
+                x[a_row[p] as usize] = values[a_src[p] as usize];
             }
             let mut dk = values[a_diag[k]] + reg[k];
             for q in r_ptr[k]..r_ptr[k + 1] {
-                let j = r_col[q];
-                let pos = r_pos[q];
+                let j = r_col[q] as usize;
+                let pos = r_pos[q] as usize;
                 let yj = x[j];
                 x[j] = 0.0;
                 let start = l_ptr[j];
                 let (rows, vals) = (&l_row[start..pos], &l_val[start..pos]);
                 for (&i, &l) in rows.iter().zip(vals) {
-                    x[i] -= l * yj;
+                    x[i as usize] -= l * yj;
                 }
                 let lkj = yj / d[j];
                 l_val[pos] = lkj;
