@@ -55,7 +55,7 @@ struct Symbolic {
 /// [`KktError::Analysis`] naming `what` if an entry does not fit.
 fn narrow(v: Vec<usize>, what: &str) -> Result<Vec<u32>, KktError> {
     v.into_iter()
-        .map(|i| u32::try_from(i))
+        .map(u32::try_from)
         .collect::<Result<_, _>>()
         .map_err(|_| KktError::Analysis(format!("{what} exceeds 32-bit indices")))
 }
