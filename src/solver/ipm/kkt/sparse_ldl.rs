@@ -126,8 +126,8 @@ impl SparseLdl {
 
     /// [`balanced`](Self::balanced) for the pattern of `other`, sharing its symbolic
     /// factorization (the ordering, the elimination tree and the patterns of L: at 19,200
-    /// knots, 165 of the 277 MiB a second `SparseLdl` cost) instead of analysing the pattern
-    /// again. The numeric
+    /// knots, with 64-bit indices, 165 of the 277 MiB a second `SparseLdl` cost) instead of
+    /// analysing the pattern again. The numeric
     /// factor and the work vectors are its own; the static regularization starts at the
     /// default.
     pub fn balanced_sharing(other: &SparseLdl) -> Self {
