@@ -978,3 +978,35 @@ fn hs071_with_the_faer_kkt_solver() {
         r.objective
     );
 }
+
+/// IPOPT's lower safeguard on μ in the adaptive update (`adaptive_mu_safeguard_factor`):
+/// at HS071's start the average primal infeasibility is 6 (at least 1), so it is its own
+/// reference and the safeguard's bound is the factor itself. The oracle alone picks a
+/// smaller μ; with the safeguard μ stays at or above the factor in the first iteration,
+/// and the solve reaches the same optimum.
+#[test]
+fn adaptive_mu_safeguard_keeps_mu_up_while_infeasible() {
+    let p = hs071();
+    let with = |factor: f64| IpmOptions {
+        mu_strategy: MuStrategy::Adaptive,
+        adaptive_mu_safeguard_factor: factor,
+        ..IpmOptions::default()
+    };
+    let (free, free_log) = solve_logged(&p, with(0.0));
+    let (safe, safe_log) = solve_logged(&p, with(2.0));
+    assert!(free_log[1].mu < 2.0, "oracle μ {}", free_log[1].mu);
+    assert!(safe_log[1].mu >= 2.0, "safeguarded μ {}", safe_log[1].mu);
+    for r in [&free, &safe] {
+        assert_eq!(r.status, SolveStatus::Converged);
+        assert!(
+            (r.objective - 17.014_017_3).abs() < 1e-6,
+            "f = {}",
+            r.objective
+        );
+    }
+    let bad = IpmOptions {
+        adaptive_mu_safeguard_factor: -1.0,
+        ..with(0.0)
+    };
+    assert!(bad.validate().is_err());
+}

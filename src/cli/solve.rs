@@ -129,6 +129,15 @@ pub struct SolveArgs {
     /// iterations instead of 43, but the front flip then ends at a 63% costlier minimum.
     #[arg(long, value_name = "ALPHA", default_value_t = 0.0, value_parser = super::physics::parse_non_negative)]
     pub neg_curv_test_tol: f64,
+    /// IPOPT's `adaptive_mu_safeguard_factor`, for both solvers: with the adaptive barrier
+    /// update, keep μ at or above F times the larger of the average dual and primal
+    /// infeasibilities relative to their first values, so that μ does not fall while the
+    /// iterate is far from feasible. 0 (the default, IPOPT's) has no safeguard. For starts
+    /// far from feasible: with F = 1, 79 of 80 perturbed starts of the four physical tasks
+    /// converge (69 with 0), but from the reference guess the hops and the front flip take
+    /// 2–20× the iterations.
+    #[arg(long, value_name = "F", default_value_t = 0.0, value_parser = super::physics::parse_non_negative)]
+    pub adaptive_mu_safeguard_factor: f64,
     /// KKT linear solver of the native solver [default: by the problem: lu-solve under
     /// Hermite–Simpson and wherever the problem has inequalities (the physical options),
     /// balanced-ldl under implicit Euler without them] (with `--solver ipopt` use
@@ -165,6 +174,11 @@ impl SolveArgs {
 
     /// The backend the options describe.
     pub fn backend(&self) -> anyhow::Result<Backend> {
+        if self.adaptive_mu_safeguard_factor > 0.0 && self.mu_strategy == MuChoice::Monotone {
+            bail!(
+                "--adaptive-mu-safeguard-factor applies to the adaptive barrier update; drop --mu-strategy monotone"
+            );
+        }
         match self.solver {
             SolverChoice::Native => {
                 if !self.ipopt_options.is_empty() {
@@ -181,6 +195,7 @@ impl SolveArgs {
                     max_iter: self.max_iter,
                     mu_strategy,
                     neg_curv_test_tol: self.neg_curv_test_tol,
+                    adaptive_mu_safeguard_factor: self.adaptive_mu_safeguard_factor,
                     ..IpmOptions::default()
                 };
                 options.validate()?;
@@ -221,6 +236,12 @@ fn ipopt_backend(args: &SolveArgs) -> anyhow::Result<Backend> {
         options = options.with_option(
             "neg_curv_test_tol",
             OptionValue::Num(args.neg_curv_test_tol),
+        );
+    }
+    if args.adaptive_mu_safeguard_factor > 0.0 {
+        options = options.with_option(
+            "adaptive_mu_safeguard_factor",
+            OptionValue::Num(args.adaptive_mu_safeguard_factor),
         );
     }
     for raw in &args.ipopt_options {

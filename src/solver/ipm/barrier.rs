@@ -117,7 +117,9 @@ impl<K: KktSolver> Iteration<K> {
         }
         if st.free_mu {
             st.free_mu = false;
+            let safe = self.lower_mu_safeguard(st, err);
             let mu = (MONOTONE_INIT_FACTOR * average_complementarity(&self.layout, &self.ws.it))
+                .max(safe)
                 .max(mu_min)
                 .min(st.mu_max);
             st.mu = mu;
@@ -165,7 +167,11 @@ impl<K: KktSolver> Iteration<K> {
         let e0 = err.scaled(err.compl);
         st.tau = self.options.tau_min.max(1.0 - e0);
         let mu_min = adaptive_mu_min(&self.options);
-        let sigma = self.quality_function_sigma(avg, mu_min, st.mu_max, st.tau);
+        let mut sigma = self.quality_function_sigma(avg, mu_min, st.mu_max, st.tau);
+        let safe = self.lower_mu_safeguard(st, err);
+        if sigma * avg < safe {
+            sigma = safe / avg;
+        }
         let mu = (sigma * avg).max(mu_min).min(st.mu_max);
         {
             let ws = &mut self.ws;
@@ -175,6 +181,40 @@ impl<K: KktSolver> Iteration<K> {
         self.set_barrier_gradient(mu);
         self.ws.filter.clear();
         Ok(delta_w)
+    }
+
+    /// IPOPT's lower safeguard on μ (`AdaptiveMuUpdate::lower_mu_safeguard`): the factor
+    /// [`IpmOptions::adaptive_mu_safeguard_factor`] times the larger of the average dual
+    /// infeasibility (‖∇L‖₁ per primal variable and slack) and the average primal
+    /// infeasibility (‖c‖₁ per constraint), each relative to its value at the first call
+    /// (at least 1). 0 if the factor is 0 (IPOPT's default).
+    fn lower_mu_safeguard(&self, st: &mut State, err: &Errors) -> f64 {
+        let factor = self.options.adaptive_mu_safeguard_factor;
+        if factor == 0.0 {
+            return 0.0;
+        }
+        let ws = &self.ws;
+        let n_dual = (ws.lag_x.len() + ws.lag_s.len()).max(1) as f64;
+        let dual = ws
+            .lag_x
+            .iter()
+            .chain(&ws.lag_s)
+            .map(|v| v.abs())
+            .sum::<f64>()
+            / n_dual;
+        let n_pri = ws.c.len();
+        let primal = if n_pri > 0 {
+            err.theta / n_pri as f64
+        } else {
+            0.0
+        };
+        if st.init_dual_inf < 0.0 {
+            st.init_dual_inf = dual.max(1.0);
+        }
+        if st.init_primal_inf < 0.0 {
+            st.init_primal_inf = primal.max(1.0);
+        }
+        factor * (dual / st.init_dual_inf).max(primal / st.init_primal_inf)
     }
 
     /// IPOPT's `QualityFunctionMuOracle::CalculateMu`: the σ of the golden-section search

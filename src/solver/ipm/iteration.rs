@@ -260,6 +260,8 @@ impl<K: KktSolver> Iteration<K> {
             free_mu: true,
             mu_max: -1.0,
             tiny_step: false,
+            init_dual_inf: -1.0,
+            init_primal_inf: -1.0,
         };
         self.ws.mu_filter.clear();
         self.ws.filter.clear();

@@ -73,6 +73,11 @@ pub struct IpmOptions {
     /// the primal regularization (IPOPT's `neg_curv_test_reg yes`). Default 0: the inertia
     /// test alone (IPOPT's default).
     pub neg_curv_test_tol: f64,
+    /// IPOPT's `adaptive_mu_safeguard_factor` (undocumented there): with the adaptive
+    /// barrier update, μ is kept at or above this factor times the larger of the average
+    /// dual and primal infeasibilities relative to their first values, so that μ does not
+    /// fall while the iterate is far from feasible. Default 0 (IPOPT's): no safeguard.
+    pub adaptive_mu_safeguard_factor: f64,
     /// Whether the restoration phase may be entered (default true; it is switched off
     /// inside the restoration phase itself).
     pub restoration: bool,
@@ -115,6 +120,7 @@ impl Default for IpmOptions {
             warm_start_mult_bound_push: 1e-3,
             static_dual_regularization: crate::solver::ipm::kkt::STATIC_DUAL_REGULARIZATION,
             neg_curv_test_tol: 0.0,
+            adaptive_mu_safeguard_factor: 0.0,
             restoration: true,
             preallocate_restoration: false,
             preallocate_fallback: false,
@@ -165,6 +171,15 @@ impl IpmOptions {
             return Err(invalid(
                 "neg_curv_test_tol",
                 self.neg_curv_test_tol,
+                "must be finite and ≥ 0",
+            ));
+        }
+        if !(self.adaptive_mu_safeguard_factor >= 0.0
+            && self.adaptive_mu_safeguard_factor.is_finite())
+        {
+            return Err(invalid(
+                "adaptive_mu_safeguard_factor",
+                self.adaptive_mu_safeguard_factor,
                 "must be finite and ≥ 0",
             ));
         }

@@ -108,6 +108,10 @@ pub(crate) struct State {
     pub free_mu: bool,
     pub mu_max: f64,
     pub tiny_step: bool,
+    /// The safeguard's reference infeasibilities (negative until set from the first
+    /// iterate; see [`IpmOptions::adaptive_mu_safeguard_factor`](super::IpmOptions)).
+    pub init_dual_inf: f64,
+    pub init_primal_inf: f64,
 }
 
 impl Workspace {
