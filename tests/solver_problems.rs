@@ -1010,3 +1010,47 @@ fn adaptive_mu_safeguard_keeps_mu_up_while_infeasible() {
     };
     assert!(bad.validate().is_err());
 }
+
+/// The restoration phase starts as IPOPT's `RestoIterateInitializer` does: μ_R = max(μ,
+/// ‖c‖∞) of the point of entry, and p, n ≥ 0 with c − p + n = 0 and complementarity μ_R
+/// against ρ: n = a + √(a² + μ_R c / 2ρ), a = (μ_R − ρ c) / 2ρ, p = c + n. On x² + 1 = 0 (one
+/// row, so ‖c‖∞ = |c|) the first record of the phase, at x_R itself, shows μ_R and the ℓ1
+/// objective ρ (p + n).
+#[test]
+fn restoration_starts_from_its_own_barrier_parameter() {
+    let p = Problem {
+        n: 1,
+        m: 1,
+        x_l: vec![f64::NEG_INFINITY],
+        x_u: vec![f64::INFINITY],
+        g_l: vec![0.0],
+        g_u: vec![0.0],
+        x0: vec![2.0],
+        f: Box::new(|x| x[0] * x[0]),
+        grad: Box::new(|x, g| g[0] = 2.0 * x[0]),
+        g: Box::new(|x, g| g[0] = x[0] * x[0] + 1.0),
+        jac: pattern(&[(0, 0)]),
+        jac_v: Box::new(|x, v| v[0] = 2.0 * x[0]),
+        hess: pattern(&[(0, 0)]),
+        hess_v: Box::new(|_, s, y, v| v[0] = 2.0 * s + 2.0 * y[0]),
+    };
+    let (_, log) = solve_logged(&p, IpmOptions::default());
+    let k = log
+        .iter()
+        .position(|r| r.restoration)
+        .expect("the restoration phase is entered");
+    assert!(k > 0);
+    let (entry, first) = (&log[k - 1], &log[k]);
+    let (c, mu_r) = (entry.inf_pr, first.mu);
+    assert_eq!(mu_r, entry.mu.max(c), "μ_R");
+    let rho = 1000.0;
+    let a = (mu_r - rho * c) / (2.0 * rho);
+    let n = a + (a * a + mu_r * c / (2.0 * rho)).sqrt();
+    let expected = rho * (c + 2.0 * n);
+    assert!(
+        (first.objective - expected).abs() <= 1e-9 * expected,
+        "ℓ1 objective {} against {expected} (c = {c}, μ_R = {mu_r}, μ = {})",
+        first.objective,
+        entry.mu
+    );
+}

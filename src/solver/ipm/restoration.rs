@@ -252,7 +252,10 @@ impl<K: KktSolver> Restoration<K> {
     /// from the quadratic of IPOPT's `RestoIterateInitializer`, bound multipliers of x from
     /// the entry capped at ρ, those of p and n μ/p and μ/n.
     fn starting_point(&mut self, entry: &RestorationEntry<'_>) {
-        let (layout, it, mu) = (entry.layout, entry.it, entry.mu);
+        let (layout, it) = (entry.layout, entry.it);
+        // p, n and their multipliers answer to the restoration's own first μ, as in IPOPT's
+        // `RestoIterateInitializer::SetInitialIterates`.
+        let mu = resto_mu(entry);
         let (n, m) = (layout.n, layout.m);
         let b = &mut self.buf;
         b.x_ref.copy_from_slice(&it.x);
@@ -296,7 +299,7 @@ impl<K: KktSolver> RestorationPhase for Restoration<K> {
         let mut inner_opts = entry.options.clone();
         inner_opts.restoration = false;
         inner_opts.preallocate_restoration = false;
-        inner_opts.mu_init = mu.max(inf_norm(entry.c));
+        inner_opts.mu_init = resto_mu(entry);
         // The ℓ1 problem follows the barrier strategy the iteration runs: for a problem
         // without bounds the adaptive update is the monotone rule (the `barrier` module), and
         // so it is in its restoration problem too (whose p and n have bounds). Measured on
@@ -412,6 +415,12 @@ impl<K: KktSolver> RestorationPhase for Restoration<K> {
         }
         (Ok(()), used)
     }
+}
+
+/// The restoration problem's first μ: max(μ, ‖c‖∞) of the point of entry (IPOPT's
+/// `resto_mu`).
+fn resto_mu(entry: &RestorationEntry<'_>) -> f64 {
+    entry.mu.max(inf_norm(entry.c))
 }
 
 /// The bound-multiplier step of IPOPT's return from restoration
