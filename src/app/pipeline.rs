@@ -112,7 +112,7 @@ pub const DEFAULT_CONSTR_VIOL_TOL: f64 = 1e-11;
 /// [`DEFAULT_CONSTR_VIOL_TOL`] and IPOPT's adaptive barrier update
 /// ([`MuStrategy::Adaptive`](crate::solver::ipm::MuStrategy::Adaptive)). The paper's tasks
 /// have no bounds, so the barrier strategy does not change them; the Hermite–Simpson
-/// physical tasks take 73 / 23 / 25 / 111 iterations with it (and [`LinearSolver::Auto`]'s
+/// physical tasks take 78 / 23 / 25 / 111 iterations with it (and [`LinearSolver::Auto`]'s
 /// LU solves) against the monotone rule's 426 / 414 / 49 / 559 (with `SparseLdl`), and
 /// IPOPT's 854 / 26 / 77 / 345 with its own default (README, Performance).
 pub fn default_native_options() -> crate::solver::ipm::IpmOptions {

@@ -48,7 +48,7 @@ pub enum LinearSolverChoice {
     /// The inertia of `pivoting-fallback`, and every direction from a sparse LU with
     /// partial pivoting of the unregularized matrix: the Newton direction where the
     /// regularized factorizations' refinement stalls (the default under Hermite–Simpson,
-    /// whose physical tasks then take 73 / 23 / 25 / 111 iterations, and for problems with
+    /// whose physical tasks then take 78 / 23 / 25 / 111 iterations, and for problems with
     /// inequalities under implicit Euler), at about 5× the time per iteration.
     LuSolve,
     /// `pivoting-fallback`, and the directions of the matrices the inertia correction

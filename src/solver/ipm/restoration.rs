@@ -9,7 +9,13 @@
 //! ```
 //!
 //! with ρ = 1000, ζ = √μ and D_R = diag(min(1, 1/|x_R|)), by the same interior-point
-//! method (restoration switched off inside). It stops as soon as the original filter
+//! method (restoration switched off inside), from its own barrier parameter μ_R = max(μ,
+//! ‖c‖∞). As in IPOPT's `RestoIterateInitializer`, p and n start where c − p + n = 0 and
+//! their complementarity against ρ is μ_R. With the outer μ instead (the rule before),
+//! far-from-feasible starts whose μ had fallen to 10⁻⁵ gave the nearly satisfied rows
+//! p = n ≈ 10⁻⁸ and restoration steps of length 10¹⁰; from 20 perturbed starts the
+//! Hermite–Simpson physical tasks then converged on 19 / 20 / 14 / 19 instead of 20 / 20 /
+//! 19 / 19. It stops as soon as the original filter
 //! (augmented by x_R) accepts the point and θ has fallen to κ_resto θ(x_R). If it instead
 //! converges to a minimizer of the infeasibility with θ above the constraint tolerance,
 //! the problem is locally infeasible.
@@ -22,7 +28,7 @@
 //! rule, and all of them are reset to `bound_mult_init_val` if any ends above 1000. (The
 //! restoration problem's own bound multipliers of x answer to its ρ-weighted ℓ1 objective,
 //! not to the original one.) Measured on the Hermite–Simpson physical tasks from the
-//! reference guess: 73 / 23 / 25 / 111 iterations (vertical hop, forward hop, back flip,
+//! reference guess, before the starting point above: 73 / 23 / 25 / 111 iterations (vertical hop, forward hop, back flip,
 //! front flip) against 112 / 23 / 25 / 127 with the restoration's multipliers copied, and
 //! IPOPT's 118 / 23 / 25 / 126. Not kept, measured with it: IPOPT's y = 0 (135 / 23 / 25
 //! / 97), and ζ following the restoration iteration's own μ as IPOPT's
