@@ -132,11 +132,10 @@ pub struct SolveArgs {
     /// IPOPT's `adaptive_mu_safeguard_factor`, for both solvers: with the adaptive barrier
     /// update, keep μ at or above F times the larger of the average dual and primal
     /// infeasibilities relative to their first values, so that μ does not fall while the
-    /// iterate is far from feasible. 0 (the default, IPOPT's) has no safeguard. For starts
-    /// far from feasible: with F = 1, 79 of 80 perturbed starts of the four physical tasks
-    /// converge (72 with 0), but most of the vertical hops and front flips at costlier
-    /// minima, and from the reference guess the hops and the front flip take 2–20× the
-    /// iterations.
+    /// iterate is far from feasible. 0 (the default, IPOPT's) has no safeguard. Measured on
+    /// the four physical tasks: with F = 1, 77 of 80 perturbed starts converge (78 with 0) in
+    /// 2–3× the iterations, and from the reference guess the hops and the front flip take
+    /// 6–10× the iterations.
     #[arg(long, value_name = "F", default_value_t = 0.0, value_parser = super::physics::parse_non_negative)]
     pub adaptive_mu_safeguard_factor: f64,
     /// KKT linear solver of the native solver [default: by the problem: lu-solve under
