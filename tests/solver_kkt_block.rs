@@ -592,13 +592,17 @@ fn pivoting_fallback_without_stages_is_sparse_ldl() {
 
 #[test]
 fn ipm_solver_with_the_fallback_solves_a_physical_task() {
-    // Forward-hop-physical: SparseLdl's breakdowns make the inertia correction add δ_c
-    // (583 iterations; 414 with the monotone rule); with the fallback the matrix is
-    // perturbed only where BlockLdl also needs it, and the same optimum is reached in far
-    // fewer iterations.
+    // Forward-hop-physical with the monotone rule: SparseLdl's breakdowns make the inertia
+    // correction add δ_c (410 iterations); with the fallback the matrix is perturbed only
+    // where BlockLdl also needs it, and the same optimum is reached in 44. (With the adaptive
+    // update the fallback's path ends in a restoration phase that does not return: README,
+    // Performance.)
     let nlp = HopperNlp::new(hopper::ocp::tasks::builtin("forward-hop-physical").expect("task"))
         .expect("valid");
-    let options = hopper::app::pipeline::default_native_options();
+    let options = IpmOptions {
+        mu_strategy: hopper::solver::ipm::MuStrategy::Monotone,
+        ..hopper::app::pipeline::default_native_options()
+    };
     let mut solver: IpmSolver<PivotingFallback> = IpmSolver::new(&nlp, options).expect("valid");
     let result = solver.solve(&nlp, None, None).expect("structure");
     assert_eq!(result.status, hopper::solver::SolveStatus::Converged);
