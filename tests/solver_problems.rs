@@ -487,10 +487,9 @@ fn duplicated_equality_constraint_converges() {
     assert!(r.dual_infeasibility <= 1e-6);
 }
 
-#[test]
-fn infeasible_equality_stops_as_infeasible() {
-    // x² + 1 = 0.
-    let p = Problem {
+/// min x² subject to x² + 1 = 0 (infeasible), from x = 2.
+fn infeasible_equality() -> Problem {
+    Problem {
         n: 1,
         m: 1,
         x_l: vec![f64::NEG_INFINITY],
@@ -505,7 +504,12 @@ fn infeasible_equality_stops_as_infeasible() {
         jac_v: Box::new(|x, v| v[0] = 2.0 * x[0]),
         hess: pattern(&[(0, 0)]),
         hess_v: Box::new(|_, s, y, v| v[0] = 2.0 * s + 2.0 * y[0]),
-    };
+    }
+}
+
+#[test]
+fn infeasible_equality_stops_as_infeasible() {
+    let p = infeasible_equality();
     let (r, _) = solve_logged(&p, IpmOptions::default());
     assert_eq!(r.status, SolveStatus::Infeasible);
     assert!(r.iterations < 200, "{} iterations", r.iterations);
@@ -1018,22 +1022,7 @@ fn adaptive_mu_safeguard_keeps_mu_up_while_infeasible() {
 /// objective ρ (p + n).
 #[test]
 fn restoration_starts_from_its_own_barrier_parameter() {
-    let p = Problem {
-        n: 1,
-        m: 1,
-        x_l: vec![f64::NEG_INFINITY],
-        x_u: vec![f64::INFINITY],
-        g_l: vec![0.0],
-        g_u: vec![0.0],
-        x0: vec![2.0],
-        f: Box::new(|x| x[0] * x[0]),
-        grad: Box::new(|x, g| g[0] = 2.0 * x[0]),
-        g: Box::new(|x, g| g[0] = x[0] * x[0] + 1.0),
-        jac: pattern(&[(0, 0)]),
-        jac_v: Box::new(|x, v| v[0] = 2.0 * x[0]),
-        hess: pattern(&[(0, 0)]),
-        hess_v: Box::new(|_, s, y, v| v[0] = 2.0 * s + 2.0 * y[0]),
-    };
+    let p = infeasible_equality();
     let (_, log) = solve_logged(&p, IpmOptions::default());
     let k = log
         .iter()
