@@ -135,7 +135,7 @@ pub struct SolveArgs {
     /// iterate is far from feasible. 0 (the default, IPOPT's) has no safeguard. Measured on
     /// the four physical tasks: with F = 1, 77 of 80 perturbed starts converge (78 with 0) in
     /// 2–3× the iterations, and from the reference guess the hops and the front flip take
-    /// 6–10× the iterations.
+    /// 4–10× the iterations.
     #[arg(long, value_name = "F", default_value_t = 0.0, value_parser = super::physics::parse_non_negative)]
     pub adaptive_mu_safeguard_factor: f64,
     /// KKT linear solver of the native solver [default: by the problem: lu-solve under

@@ -30,7 +30,7 @@ struct Symbolic {
     /// `fwd[new] = old`.
     fwd: Vec<usize>,
     /// L by columns: rows `l_row[q]` for `l_ptr[j] ≤ q < l_ptr[j+1]`, ascending. The index
-    /// arrays of the numeric work are 32-bit (half the memory traffic of the sweeps).
+    /// arrays of the numeric work are 32-bit (half the memory of 64-bit ones).
     l_ptr: Vec<usize>,
     l_row: Vec<u32>,
     /// Pattern of every row of L (strictly lower, ascending): columns `r_col[q]` for
