@@ -5,9 +5,9 @@ pub(crate) fn inf_norm(v: &[f64]) -> f64 {
     v.iter().fold(0.0f64, |a, x| a.max(x.abs()))
 }
 
-/// ‖c‖₁.
-pub(crate) fn residual_l1(c: &[f64]) -> f64 {
-    c.iter().map(|v| v.abs()).sum()
+/// ‖v‖₁ (summed in order).
+pub(crate) fn l1_norm(v: &[f64]) -> f64 {
+    v.iter().map(|x| x.abs()).sum()
 }
 
 /// aᵀb.

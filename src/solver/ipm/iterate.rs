@@ -1,7 +1,7 @@
 //! The primal-dual iterate of the interior-point method (and, with the same shape, a
 //! search direction).
 
-use super::algebra::inf_norm;
+use super::algebra::{inf_norm, l1_norm};
 use super::problem::Layout;
 
 /// Primal-dual point: variables, slacks, constraint multipliers and bound multipliers.
@@ -77,7 +77,7 @@ impl Iterate {
 
     /// Sum of the absolute values of all bound multipliers, and their count.
     pub fn bound_mult_l1(&self) -> (f64, usize) {
-        let sum = l1(&self.zl) + l1(&self.zu) + l1(&self.vl) + l1(&self.vu);
+        let sum = l1_norm(&self.zl) + l1_norm(&self.zu) + l1_norm(&self.vl) + l1_norm(&self.vu);
         (sum, self.bound_count())
     }
 
@@ -91,9 +91,4 @@ fn axpy_into(out: &mut [f64], base: &[f64], alpha: f64, dir: &[f64]) {
     for ((o, b), d) in out.iter_mut().zip(base).zip(dir) {
         *o = b + alpha * d;
     }
-}
-
-/// Sum of absolute values.
-pub(crate) fn l1(v: &[f64]) -> f64 {
-    v.iter().map(|x| x.abs()).sum()
 }

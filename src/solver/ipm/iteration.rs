@@ -12,7 +12,7 @@
 //! restoration module depends on the iteration and not the other way round.
 
 use super::IpmError;
-use super::algebra::{all_finite, inf_norm, residual_l1};
+use super::algebra::{all_finite, inf_norm, l1_norm};
 use super::assembly::KktAssembly;
 use super::constants::{GAMMA_PHI, GAMMA_THETA};
 use super::direction::NoDirection;
@@ -396,7 +396,7 @@ impl<K: KktSolver> Iteration<K> {
             return Err(Outcome::MaxIterations);
         }
         let ws = &mut self.ws;
-        let theta = residual_l1(&ws.c);
+        let theta = l1_norm(&ws.c);
         let phi = barrier_objective(&self.layout, ws.f, &ws.it.x, &ws.it.s, st.mu);
         ws.filter
             .add((1.0 - GAMMA_THETA) * theta, phi - GAMMA_PHI * theta);

@@ -1,7 +1,7 @@
 //! The filter line search with second-order corrections (Wächter & Biegler 2006, §2.3–2.4
 //! and Algorithm A, steps) and the fraction-to-the-boundary rule.
 
-use super::algebra::{all_finite, dot, residual_l1};
+use super::algebra::{all_finite, dot, l1_norm};
 use super::constants::*;
 use super::filter::Filter;
 use super::iterate::Iterate;
@@ -24,7 +24,7 @@ impl<K: KktSolver> Iteration<K> {
         let (theta, phi, grad_phi_d, alpha_max, tiny) = {
             let layout = &self.layout;
             let ws = &self.ws;
-            let theta = residual_l1(&ws.c);
+            let theta = l1_norm(&ws.c);
             let phi = barrier_objective(layout, ws.f, &ws.it.x, &ws.it.s, mu);
             let grad_phi_d = dot(&ws.phi_x, &ws.dir.x) + dot(&ws.phi_s, &ws.dir.s);
             let alpha_max = fraction_to_boundary_primal(layout, &ws.it, &ws.dir, tau);

@@ -1,7 +1,7 @@
 //! Residuals and merit quantities of an iterate: constraint residual c(x, s), gradients of
 //! the Lagrangian, complementarity, IPOPT's optimality errors, and the barrier objective.
 
-use super::algebra::inf_norm;
+use super::algebra::{inf_norm, l1_norm};
 use super::iterate::Iterate;
 use super::problem::{Layout, RowKind};
 
@@ -86,7 +86,7 @@ pub(crate) fn complementarity(layout: &Layout, it: &Iterate, mu: f64) -> f64 {
 /// The scaling factors (s_d, s_c) of IPOPT's optimality error.
 pub(crate) fn error_scaling(it: &Iterate) -> (f64, f64) {
     let (z1, nz) = it.bound_mult_l1();
-    let y1: f64 = it.y.iter().map(|v| v.abs()).sum();
+    let y1 = l1_norm(&it.y);
     let count = it.y.len() + nz;
     let s_d = if count > 0 {
         (S_MAX.max((y1 + z1) / count as f64)) / S_MAX
