@@ -28,8 +28,8 @@
 //! rule, and all of them are reset to `bound_mult_init_val` if any ends above 1000. (The
 //! restoration problem's own bound multipliers of x answer to its ρ-weighted ℓ1 objective,
 //! not to the original one.) Measured on the Hermite–Simpson physical tasks from the
-//! reference guess, before the starting point above: 73 / 23 / 25 / 111 iterations (vertical hop, forward hop, back flip,
-//! front flip) against 112 / 23 / 25 / 127 with the restoration's multipliers copied, and
+//! reference guess, before the starting point above: 73 / 23 / 25 / 111 iterations
+//! (vertical hop, forward hop, back flip, front flip) against 112 / 23 / 25 / 127 with the restoration's multipliers copied, and
 //! IPOPT's 118 / 23 / 25 / 126. Not kept, measured with it: IPOPT's y = 0 (135 / 23 / 25
 //! / 97), and ζ following the restoration iteration's own μ as IPOPT's
 //! `RestoIpoptNLP::Eta` does (362 / 23 / 25 / 99).
