@@ -29,10 +29,10 @@
 //! restoration problem's own bound multipliers of x answer to its ρ-weighted ℓ1 objective,
 //! not to the original one.) Measured on the Hermite–Simpson physical tasks from the
 //! reference guess, before the starting point above: 73 / 23 / 25 / 111 iterations
-//! (vertical hop, forward hop, back flip, front flip) against 112 / 23 / 25 / 127 with the restoration's multipliers copied, and
-//! IPOPT's 118 / 23 / 25 / 126. Not kept, measured with it: IPOPT's y = 0 (135 / 23 / 25
-//! / 97), and ζ following the restoration iteration's own μ as IPOPT's
-//! `RestoIpoptNLP::Eta` does (362 / 23 / 25 / 99).
+//! (vertical hop, forward hop, back flip, front flip) against 112 / 23 / 25 / 127 with
+//! the restoration's multipliers copied, and IPOPT's 118 / 23 / 25 / 126. Not kept,
+//! measured with it: IPOPT's y = 0 (135 / 23 / 25 / 97), and ζ following the restoration
+//! iteration's own μ as IPOPT's `RestoIpoptNLP::Eta` does (362 / 23 / 25 / 99).
 //!
 //! [`Restoration`] is the iteration's [`RestorationPhase`]: it sees only the
 //! [`RestorationEntry`] the iteration hands it and writes the restored point back; its own
