@@ -39,3 +39,12 @@ pub(crate) const TINY_STEP: f64 = 10.0 * f64::EPSILON;
 /// IPOPT's `obj_max_inc`: a trial point whose barrier objective rises by more than this
 /// many orders of magnitude is rejected.
 pub(crate) const OBJ_MAX_INC: f64 = 5.0;
+/// IPOPT's `filter_reset_trigger`: the filter is cleared after this many line searches in a
+/// row whose accepted point came after a rejection by the filter.
+pub(crate) const FILTER_RESET_TRIGGER: usize = 5;
+/// IPOPT's `max_filter_resets`, its documented limit on those resets in a solve. (IPOPT's
+/// `FilterLSAcceptor` never counts them, so it resets without limit.) Measured from 100
+/// perturbed starts per seed, seeds 1–3 (σ 0.1): the back and front flips converge from
+/// 298 / 300 and 300 / 300 with this limit or none, 295 and 299 without resets; the
+/// pure-dynamics task from 297 (298 without), the hops from all 600 either way.
+pub(crate) const MAX_FILTER_RESETS: usize = 5;

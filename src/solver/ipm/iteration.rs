@@ -264,7 +264,7 @@ impl<K: KktSolver> Iteration<K> {
             init_primal_inf: -1.0,
         };
         self.ws.mu_filter.clear();
-        self.ws.filter.clear();
+        self.ws.filter.restart();
         let mut rec = IterationRecord {
             iter: iter_offset,
             restoration: false,

@@ -69,7 +69,8 @@ impl<K: KktSolver> Iteration<K> {
                     ));
                 }
                 let (theta_t, phi_t) = self.trial_merit(mu);
-                if let Some(f_type) = test.accepts(&self.ws.filter, alpha, theta_t, phi_t) {
+                if let Some(f_type) = test.accepts(&mut self.ws.filter, alpha, theta_t, phi_t) {
+                    self.filter_reset_heuristic();
                     let (kind, augment) = kind_of(f_type, false, &test);
                     return Some(self.finish_trial(alpha, tau, kind, trials, augment, false));
                 }
@@ -99,8 +100,9 @@ impl<K: KktSolver> Iteration<K> {
                         }
                         let (theta_soc, phi_soc) = self.trial_merit(mu);
                         if let Some(f_type) =
-                            test.accepts(&self.ws.filter, alpha, theta_soc, phi_soc)
+                            test.accepts(&mut self.ws.filter, alpha, theta_soc, phi_soc)
                         {
+                            self.filter_reset_heuristic();
                             let (kind, augment) = kind_of(f_type, true, &test);
                             return Some(
                                 self.finish_trial(alpha_soc, tau, kind, trials, augment, true),
@@ -122,6 +124,15 @@ impl<K: KktSolver> Iteration<K> {
                 return None;
             }
         }
+    }
+
+    /// After an accepted trial point: IPOPT's filter reset heuristic (the filter is
+    /// cleared after [`FILTER_RESET_TRIGGER`] line searches in a row that ended after a
+    /// rejection by the filter, at most [`MAX_FILTER_RESETS`] times in a solve).
+    fn filter_reset_heuristic(&mut self) {
+        self.ws
+            .filter
+            .note_acceptance(FILTER_RESET_TRIGGER, MAX_FILTER_RESETS);
     }
 
     /// Evaluates f and g at the trial point; false on an evaluation error or non-finite
@@ -225,28 +236,32 @@ impl Acceptance {
     /// `Some(true)` for an f-type acceptance (switching condition and Armijo), `Some(false)`
     /// for an h-type one (sufficient decrease of θ or φ, with φ not rising by more than
     /// [`OBJ_MAX_INC`] orders of magnitude), `None` for a rejection.
-    fn accepts(&self, filter: &Filter, alpha: f64, theta_t: f64, phi_t: f64) -> Option<bool> {
+    ///
+    /// As in IPOPT, the test against the current iterate comes first and the filter second,
+    /// and `filter` records which of them rejected the point (for its reset heuristic).
+    fn accepts(&self, filter: &mut Filter, alpha: f64, theta_t: f64, phi_t: f64) -> Option<bool> {
         if !(theta_t.is_finite() && phi_t.is_finite()) || theta_t > self.theta_max {
-            return None;
-        }
-        if !filter.acceptable(theta_t, phi_t) {
             return None;
         }
         let switching = self.grad_phi_d < 0.0
             && alpha * (-self.grad_phi_d).powf(S_PHI) > DELTA * self.theta.powf(S_THETA);
-        if self.theta <= self.theta_min && switching {
-            let armijo = phi_t <= self.phi + ETA_PHI * alpha * self.grad_phi_d;
-            return if armijo { Some(true) } else { None };
-        }
-        if self.objective_jumps(phi_t) {
+        let f_type = self.theta <= self.theta_min && switching;
+        let to_current = if f_type {
+            phi_t <= self.phi + ETA_PHI * alpha * self.grad_phi_d
+        } else {
+            !self.objective_jumps(phi_t)
+                && (theta_t <= (1.0 - GAMMA_THETA) * self.theta
+                    || phi_t <= self.phi - GAMMA_PHI * self.theta)
+        };
+        if !to_current {
+            filter.note_rejection(false);
             return None;
         }
-        if theta_t <= (1.0 - GAMMA_THETA) * self.theta || phi_t <= self.phi - GAMMA_PHI * self.theta
-        {
-            Some(false)
-        } else {
-            None
+        if !filter.acceptable(theta_t, phi_t) {
+            filter.note_rejection(true);
+            return None;
         }
+        Some(f_type)
     }
 
     /// IPOPT's `obj_max_inc` (`FilterLSAcceptor::IsAcceptableToCurrentIterate`): φ rising by
@@ -341,16 +356,42 @@ mod tests {
 
     #[test]
     fn a_jump_of_the_barrier_objective_is_rejected_even_where_theta_falls() {
-        let filter = Filter::with_capacity(4);
+        let mut filter = Filter::with_capacity(4);
         // φ = 100 (log10 = 2): a rise of up to 10^(5 + 2) is admissible, 10^7.3 is not.
         let test = at(1.0, 100.0);
-        assert_eq!(test.accepts(&filter, 1.0, 0.5, 100.0 + 1e7), Some(false));
-        assert_eq!(test.accepts(&filter, 1.0, 0.5, 100.0 + 2e7), None);
+        assert_eq!(
+            test.accepts(&mut filter, 1.0, 0.5, 100.0 + 1e7),
+            Some(false)
+        );
+        assert_eq!(test.accepts(&mut filter, 1.0, 0.5, 100.0 + 2e7), None);
         // |φ| ≤ 10: the base is 1, so a rise of 10^6 is the limit.
         let test = at(1.0, -3.0);
-        assert_eq!(test.accepts(&filter, 1.0, 0.5, -3.0 + 0.9e6), Some(false));
-        assert_eq!(test.accepts(&filter, 1.0, 0.5, -3.0 + 1.1e6), None);
+        assert_eq!(
+            test.accepts(&mut filter, 1.0, 0.5, -3.0 + 0.9e6),
+            Some(false)
+        );
+        assert_eq!(test.accepts(&mut filter, 1.0, 0.5, -3.0 + 1.1e6), None);
         // A falling φ is never a jump.
-        assert_eq!(test.accepts(&filter, 1.0, 2.0, -1e9), Some(false));
+        assert_eq!(test.accepts(&mut filter, 1.0, 2.0, -1e9), Some(false));
+    }
+
+    #[test]
+    fn the_filter_learns_which_test_rejected_a_trial_point() {
+        let test = at(1.0, 1.0);
+        let mut filter = Filter::with_capacity(4);
+        filter.add(0.5, 0.5);
+        // θ falls enough for the current iterate, but the filter's entry dominates.
+        assert_eq!(test.accepts(&mut filter, 1.0, 0.6, 2.0), None);
+        assert!(
+            filter.note_acceptance(1, 5),
+            "a rejection by the filter counts"
+        );
+        filter.add(0.5, 0.5);
+        // Neither θ nor φ falls: the current iterate's test rejects it first.
+        assert_eq!(test.accepts(&mut filter, 1.0, 1.0, 1.0), None);
+        assert!(
+            !filter.note_acceptance(1, 5),
+            "a rejection by the iterate's test does not"
+        );
     }
 }
