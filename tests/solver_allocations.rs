@@ -126,12 +126,17 @@ fn no_heap_allocation_from_the_second_iteration_on() {
         assert_eq!(status, SolveStatus::Converged, "{name}");
         assert_eq!(grown(&marks), 0, "{name}, BalancedLdl");
     }
-    // The sparse LU of `LuSolve` reuses its numeric storage once the fill has settled (on
-    // these tasks from the first factorization on).
-    for name in ["back-flip-physical", "forward-hop-physical"] {
-        let (marks, status, _) = watched::<LuSolve>(name, true, MuStrategy::Adaptive);
+    // `LuSolve` (the default under Hermite–Simpson) sizes its LU's numeric storage when it
+    // is built, restoration included (the vertical hop and the front flip enter it).
+    for name in tasks::PHYSICAL_TASKS {
+        let (marks, status, restored) = watched::<LuSolve>(name, true, MuStrategy::Adaptive);
         assert_eq!(status, SolveStatus::Converged, "{name}");
-        assert_eq!(grown(&marks), 0, "{name}, LuSolve");
+        assert_eq!(
+            grown(&marks),
+            0,
+            "{name}, LuSolve (restoration entered: {restored})"
+        );
+        restored_somewhere |= restored;
     }
     // The check covers the restoration phase: some task enters it.
     assert!(restored_somewhere);

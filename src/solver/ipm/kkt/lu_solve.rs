@@ -21,9 +21,10 @@
 //! singular matrix the solve falls back to the regularized factorization.
 //!
 //! Memory: the symbolic analysis and all work space are allocated in
-//! [`KktSolver::new`]; the LU's numeric storage grows on the first factorizations (partial
-//! pivoting decides the fill as it goes) and is reused afterwards, so a later matrix whose
-//! pivots produce more fill than any before may allocate again.
+//! [`KktSolver::new`], and so is the LU's numeric storage, sized there by factoring random
+//! matrices of the pattern (partial pivoting decides the fill as it goes, so no bound is
+//! known before). A matrix whose pivots produce more fill than those would allocate again;
+//! none of the built-in tasks' does (`tests/solver_allocations.rs`).
 
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::sparse::linalg::lu::{LuRef, LuSymbolicParams, NumericLu, SymbolicLu};
@@ -81,6 +82,9 @@ impl FullPattern {
     }
 }
 
+/// Random matrices factored at construction to size the LU's numeric storage.
+const STORAGE_TRIALS: usize = 3;
+
 /// [`PivotingFallback`]'s inertia, a sparse LU's solves (see the
 /// [module documentation](self)).
 pub struct LuSolve {
@@ -130,6 +134,36 @@ impl LuSolve {
         &self.inertia
     }
 
+    /// Grows the LU's numeric storage to the fill of [`STORAGE_TRIALS`] matrices of the
+    /// pattern with pseudo-random entries in [−1, 1], so that the factorizations of the solve
+    /// find it allocated: partial pivoting decides the fill as it goes, and on generic
+    /// entries it pivots off the diagonal at least as often as on the KKT matrices (whose
+    /// primal diagonal dominates). Measured: without it the first factorization of the
+    /// physical vertical hop's restoration phase allocated 72 times, a later one twice.
+    fn size_numeric_storage(&mut self) {
+        let mut state = 0x9E37_79B9_7F4A_7C15u64;
+        for _ in 0..STORAGE_TRIALS {
+            for v in &mut self.full_values {
+                // SplitMix64: a uniform value in [−1, 1) from the top 53 bits.
+                state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
+                let mut z = state;
+                z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+                z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+                z ^= z >> 31;
+                *v = (z >> 11) as f64 / (1u64 << 52) as f64 - 1.0;
+            }
+            let mat = SparseColMatRef::new(self.full.symbolic(), &self.full_values);
+            // A failure (a singular draw, or no memory) only leaves the storage to grow later.
+            let _ = self.symbolic.factorize_numeric_lu(
+                &mut self.numeric,
+                mat,
+                Par::Seq,
+                MemStack::new(&mut self.factor_mem),
+                Default::default(),
+            );
+        }
+    }
+
     /// Computes the LU of the current scaled matrix if it is not yet.
     fn ensure_lu(&mut self) -> bool {
         if let Some(ok) = self.lu {
@@ -177,7 +211,7 @@ impl KktSolver for LuSolve {
         let solve_mem = MemBuffer::try_new(symbolic.solve_in_place_scratch::<f64>(1, Par::Seq))
             .map_err(|e| KktError::OutOfMemory(format!("{e:?}")))?;
         let n = pattern.dim();
-        Ok(Self {
+        let mut solver = Self {
             inertia,
             pattern: pattern.clone(),
             full_values: vec![0.0; full.row_idx.len()],
@@ -193,7 +227,9 @@ impl KktSolver for LuSolve {
             factored: false,
             lu: None,
             fallback_solves: 0,
-        })
+        };
+        solver.size_numeric_storage();
+        Ok(solver)
     }
 
     /// [`PivotingFallback`]'s factorization and inertia; the LU follows at the first solve.
