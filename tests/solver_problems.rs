@@ -805,6 +805,7 @@ fn log_rows_are_formatted_as_ipopt_prints_them() {
         iter: 1,
         restoration: false,
         objective: 1.7410406e+01,
+        phase_objective: 1.7410406e+01,
         inf_pr: 8.38e-01,
         inf_du: 2.05e+01,
         mu: 10f64.powf(-0.3),
@@ -1019,7 +1020,7 @@ fn adaptive_mu_safeguard_keeps_mu_up_while_infeasible() {
 /// ‖c‖∞) of the point of entry, and p, n ≥ 0 with c − p + n = 0 and complementarity μ_R
 /// against ρ: n = a + √(a² + μ_R c / 2ρ), a = (μ_R − ρ c) / 2ρ, p = c + n. On x² + 1 = 0 (one
 /// row, so ‖c‖∞ = |c|) the first record of the phase, at x_R itself, shows μ_R and the ℓ1
-/// objective ρ (p + n).
+/// objective ρ (p + n), and the original f and ‖c‖∞ of x_R.
 #[test]
 fn restoration_starts_from_its_own_barrier_parameter() {
     let p = infeasible_equality();
@@ -1037,9 +1038,14 @@ fn restoration_starts_from_its_own_barrier_parameter() {
     let n = a + (a * a + mu_r * c / (2.0 * rho)).sqrt();
     let expected = rho * (c + 2.0 * n);
     assert!(
-        (first.objective - expected).abs() <= 1e-9 * expected,
+        (first.phase_objective - expected).abs() <= 1e-9 * expected,
         "ℓ1 objective {} against {expected} (c = {c}, μ_R = {mu_r}, μ = {})",
-        first.objective,
+        first.phase_objective,
         entry.mu
+    );
+    // The log's f and inf_pr are the original problem's, at x_R itself.
+    assert_eq!(
+        (first.objective, first.inf_pr),
+        (entry.objective, entry.inf_pr)
     );
 }

@@ -68,6 +68,8 @@ pub(crate) struct RestorationEntry<'a> {
     pub it: &'a Iterate,
     /// The constraint residual c(x_R, s_R).
     pub c: &'a [f64],
+    /// The objective f(x_R).
+    pub f: f64,
     /// θ(x_R) = ‖c‖₁.
     pub theta: f64,
     /// The barrier parameter μ.
@@ -269,6 +271,7 @@ impl<K: KktSolver> Iteration<K> {
             iter: iter_offset,
             restoration: false,
             objective: self.ws.f,
+            phase_objective: self.ws.f,
             inf_pr: 0.0,
             inf_du: 0.0,
             mu: st.mu,
@@ -286,6 +289,7 @@ impl<K: KktSolver> Iteration<K> {
             let err = self.update_residuals();
             rec.iter = iter_offset + st.iter;
             rec.objective = self.ws.f;
+            rec.phase_objective = self.ws.f;
             rec.inf_pr = err.primal;
             rec.inf_du = err.dual;
             rec.mu = st.mu;
@@ -405,6 +409,7 @@ impl<K: KktSolver> Iteration<K> {
             options: &self.options,
             it: &ws.it,
             c: &ws.c,
+            f: ws.f,
             theta,
             mu: st.mu,
             filter: &ws.filter,

@@ -43,12 +43,18 @@ impl StepKind {
 pub struct IterationRecord {
     /// Iteration number (restoration iterations continue the count).
     pub iter: usize,
-    /// Whether this iterate belongs to the restoration phase (then the objective is that
-    /// of the restoration problem); printed as an `r` after the iteration number.
+    /// Whether this iterate belongs to the restoration phase; printed as an `r` after the
+    /// iteration number. Its `objective` and `inf_pr` are then the original problem's at the
+    /// restoration iterate's x (as IPOPT prints them), the other fields the restoration
+    /// problem's.
     pub restoration: bool,
-    /// Objective f(x).
+    /// Objective f(x) of the original problem.
     pub objective: f64,
-    /// Primal infeasibility max |c(x, s)| (∞-norm of the constraint residual with slacks).
+    /// The objective of the problem iterated: `objective`, or in the restoration phase the
+    /// ℓ1 problem's ρ Σ (p + n) + ζ/2 ‖D_R (x − x_R)‖².
+    pub phase_objective: f64,
+    /// Primal infeasibility max |c(x, s)| of the original problem (∞-norm of the constraint
+    /// residual with slacks).
     pub inf_pr: f64,
     /// Dual infeasibility ‖∇f + Jᵀy − z_L + z_U‖∞ (slack rows included).
     pub inf_du: f64,

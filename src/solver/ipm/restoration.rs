@@ -52,6 +52,7 @@ use super::problem::{Layout, RowKind};
 use super::residuals::barrier_objective;
 use crate::solver::{EvalError, Nlp, SparsityPattern};
 use std::borrow::Cow;
+use std::cell::Cell;
 
 /// ρ: weight of the ℓ1 infeasibility.
 const RHO: f64 = 1000.0;
@@ -358,19 +359,25 @@ impl<K: KktSolver> RestorationPhase for Restoration<K> {
             z_upper: Some(zu0),
         };
         let filter = entry.filter;
+        // The log shows the original problem's f and ‖c‖∞ at the restoration's iterates, as
+        // IPOPT's: from the entry point, then from each accepted step (the hook).
+        let shown = Cell::new((entry.f, inf_norm(entry.c)));
         let mut forward = |r: &IterationRecord| {
             let mut r = *r;
             r.restoration = true;
+            (r.objective, r.inf_pr) = shown.get();
             callback(&r);
         };
         let mut hook = |iit: &Iterate, ig: &[f64]| -> bool {
-            let (theta, _) = original_theta(layout, iit, ig, g_orig);
+            let (theta, theta_inf) = original_theta(layout, iit, ig, g_orig);
+            let Ok(f) = nlp.objective(&iit.x[..n]) else {
+                shown.set((f64::NAN, theta_inf));
+                return false;
+            };
+            shown.set((f, theta_inf));
             if theta > KAPPA_RESTO * theta_r {
                 return false;
             }
-            let Ok(f) = nlp.objective(&iit.x[..n]) else {
-                return false;
-            };
             let phi = barrier_objective(layout, f, &iit.x[..n], &iit.s, mu);
             phi.is_finite() && filter.acceptable(theta, phi)
         };
