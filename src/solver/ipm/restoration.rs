@@ -16,9 +16,12 @@
 //! p = n ≈ 10⁻⁸ and restoration steps of length 10¹⁰; from 20 perturbed starts the
 //! Hermite–Simpson physical tasks then converged on 19 / 20 / 14 / 19 instead of 20 / 20 /
 //! 19 / 19. It stops as soon as the original filter
-//! (augmented by x_R) accepts the point and θ has fallen to κ_resto θ(x_R). If it instead
-//! converges to a minimizer of the infeasibility with θ above the constraint tolerance,
-//! the problem is locally infeasible.
+//! (augmented by x_R) accepts the point and θ (ℓ1) has fallen to κ_resto θ(x_R). IPOPT's
+//! `RestoConvergenceCheck` asks this of ‖c‖∞, with a floor at min(tol, constr_viol_tol);
+//! measured with that test, the physical vertical hop ends on its costlier minimum
+//! (20,975.17 after 88 iterations, against 11,884.72 after 78) and the front flip takes 104
+//! iterations instead of 111. If it instead converges to a minimizer of the infeasibility
+//! with θ above the constraint tolerance, the problem is locally infeasible.
 //!
 //! Back in the original problem, x and the slacks are the restoration's, the constraint
 //! multipliers y the ℓ1 problem's, and the bound multipliers follow IPOPT's rule
