@@ -94,6 +94,8 @@ fn pendulum_warm_start_from_a_perturbed_solution() {
         y: Some(&cold.y),
         z_lower: Some(&cold.z_lower),
         z_upper: Some(&cold.z_upper),
+        v_lower: None,
+        v_upper: None,
     };
     let r = solver.solve(&p, Some(warm), None).expect("matching");
     assert_eq!(r.status, SolveStatus::Converged);

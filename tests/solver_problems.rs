@@ -3,7 +3,7 @@
 #![allow(clippy::needless_range_loop)]
 
 use hopper::solver::ipm::{
-    IpmError, IpmOptions, IpmSolver, IterationRecord, MuStrategy, WarmStart,
+    IpmError, IpmOptions, IpmSolver, IterationRecord, MuStrategy, StepKind, WarmStart,
 };
 use hopper::solver::{EvalError, Nlp, SolveResult, SolveStatus, SparsityPattern};
 use nalgebra::{DMatrix, DVector};
@@ -516,10 +516,9 @@ fn infeasible_equality_stops_as_infeasible() {
     assert!(r.max_constraint_violation >= 0.99);
 }
 
-#[test]
-fn contradictory_inequalities_stop_as_infeasible() {
-    // x0 + x1 ≥ 1 and x0 + x1 ≤ 0 as two rows, x ≥ 0.
-    let p = Problem {
+/// x0 + x1 ≥ 1 and x0 + x1 ≤ 0 as two rows, x ≥ 0 (infeasible), min x0 + 2 x1.
+fn contradictory_inequalities() -> Problem {
+    Problem {
         n: 2,
         m: 2,
         x_l: vec![0.0; 2],
@@ -540,10 +539,74 @@ fn contradictory_inequalities_stop_as_infeasible() {
         jac_v: Box::new(|_, v| v.fill(1.0)),
         hess: SparsityPattern::default(),
         hess_v: Box::new(|_, _, _, _| {}),
-    };
+    }
+}
+
+#[test]
+fn contradictory_inequalities_stop_as_infeasible() {
+    let p = contradictory_inequalities();
     let (r, _) = solve_logged(&p, IpmOptions::default());
     assert_eq!(r.status, SolveStatus::Infeasible);
     assert!(r.iterations < 500, "{} iterations", r.iterations);
+}
+
+/// With the adaptive update, a restoration phase that converges to a minimizer of the
+/// infeasibility is solved a second time from its point of entry (the slacks' multipliers
+/// then IPOPT's), and a solve that still ends infeasible restarts once from its starting
+/// point with the monotone rule; neither happens with the monotone rule, nor the restart
+/// without `monotone_restart`.
+#[test]
+fn a_locally_infeasible_adaptive_solve_retries_and_restarts_with_the_monotone_rule() {
+    let p = contradictory_inequalities();
+    let adaptive = IpmOptions {
+        mu_strategy: MuStrategy::Adaptive,
+        ..IpmOptions::default()
+    };
+    let restarts = |log: &[IterationRecord]| {
+        log.iter()
+            .filter(|r| r.step_kind == StepKind::Restart)
+            .count()
+    };
+    // The first record of every restoration attempt is its point of entry.
+    let attempts = |log: &[IterationRecord]| {
+        log.iter()
+            .filter(|r| r.restoration && r.step_kind == StepKind::Initial)
+            .count()
+    };
+    let (r, log) = solve_logged(&p, adaptive.clone());
+    assert_eq!(r.status, SolveStatus::Infeasible);
+    assert_eq!(restarts(&log), 1);
+    let k = log
+        .iter()
+        .position(|r| r.step_kind == StepKind::Restart)
+        .expect("a restart");
+    // The restart is the starting point again, numbered on from the first solve, whose
+    // last restoration phase took two attempts.
+    assert_eq!(log[k].objective, log[0].objective);
+    assert_eq!(log[k].inf_pr, log[0].inf_pr);
+    assert!(log[k].iter >= log[k - 1].iter);
+    assert_eq!(
+        attempts(&log[..k]) % 2,
+        0,
+        "two attempts per failed restoration"
+    );
+    assert!(attempts(&log[..k]) >= 2);
+    assert_eq!(r.iterations, log.last().expect("records").iter);
+
+    let (r, log) = solve_logged(
+        &p,
+        IpmOptions {
+            monotone_restart: false,
+            ..adaptive
+        },
+    );
+    assert_eq!(r.status, SolveStatus::Infeasible);
+    assert_eq!(restarts(&log), 0);
+    assert_eq!(attempts(&log), 2);
+
+    let (r, log) = solve_logged(&p, IpmOptions::default());
+    assert_eq!(r.status, SolveStatus::Infeasible);
+    assert_eq!(restarts(&log), 0);
 }
 
 #[test]
@@ -713,6 +776,8 @@ fn warm_start_from_the_solution_is_quick() {
         y: Some(&cold.y),
         z_lower: Some(&cold.z_lower),
         z_upper: Some(&cold.z_upper),
+        v_lower: None,
+        v_upper: None,
     };
     let again = solver.solve(&p, Some(warm), None).expect("ok");
     assert_eq!(again.status, SolveStatus::Converged);
@@ -787,6 +852,8 @@ fn structure_and_option_errors_are_typed() {
         y: None,
         z_lower: None,
         z_upper: None,
+        v_lower: None,
+        v_upper: None,
     };
     assert!(matches!(
         s.solve(&p, Some(warm), None),

@@ -138,6 +138,14 @@ pub struct SolveArgs {
     /// 4–10× the iterations.
     #[arg(long, value_name = "F", default_value_t = 0.0, value_parser = super::physics::parse_non_negative)]
     pub adaptive_mu_safeguard_factor: f64,
+    /// Native solver, adaptive update: do not solve again with the monotone rule when a solve
+    /// ends at a point of local infeasibility. By default such a solve restarts once from
+    /// its starting point with the monotone rule, in the iterations left (the log marks the
+    /// restart with `M`). Measured from 20 perturbed starts per physical task and seed
+    /// (seeds 1 and 2), with the restoration phase's second attempt: 159 of 160 converge,
+    /// 155 without either.
+    #[arg(long)]
+    pub no_monotone_restart: bool,
     /// KKT linear solver of the native solver [default: by the problem: lu-solve under
     /// Hermite–Simpson and wherever the problem has inequalities (the physical options),
     /// balanced-ldl under implicit Euler without them] (with `--solver ipopt` use
@@ -179,6 +187,11 @@ impl SolveArgs {
                 "--adaptive-mu-safeguard-factor applies to the adaptive barrier update; drop --mu-strategy monotone"
             );
         }
+        if self.no_monotone_restart && self.mu_strategy == MuChoice::Monotone {
+            bail!(
+                "--no-monotone-restart applies to the adaptive barrier update; drop --mu-strategy monotone"
+            );
+        }
         match self.solver {
             SolverChoice::Native => {
                 if !self.ipopt_options.is_empty() {
@@ -196,6 +209,7 @@ impl SolveArgs {
                     mu_strategy,
                     neg_curv_test_tol: self.neg_curv_test_tol,
                     adaptive_mu_safeguard_factor: self.adaptive_mu_safeguard_factor,
+                    monotone_restart: !self.no_monotone_restart,
                     ..IpmOptions::default()
                 };
                 options.validate()?;
@@ -206,6 +220,9 @@ impl SolveArgs {
                 Ok(Backend::Native(options, linear))
             }
             SolverChoice::Ipopt => {
+                if self.no_monotone_restart {
+                    bail!("--no-monotone-restart is the native solver's; IPOPT has no restart");
+                }
                 if self.linear_solver.is_some() {
                     bail!(
                         "--linear-solver is the native solver's; with --solver ipopt use --ipopt-option linear_solver=NAME"

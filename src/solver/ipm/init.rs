@@ -67,21 +67,24 @@ impl<K: KktSolver> Iteration<K> {
         };
         from(warm.and_then(|w| w.z_lower), &layout.x_lower, &mut ws.it.zl);
         from(warm.and_then(|w| w.z_upper), &layout.x_upper, &mut ws.it.zu);
-        match warm.and_then(|w| w.y) {
-            Some(y) => {
-                ws.it.y.copy_from_slice(y);
-                for (k, &sk) in layout.s_lower.iter().enumerate() {
-                    ws.it.vl[k] = (-y[layout.slack_row[sk]]).max(mult_push);
-                }
-                for (k, &sk) in layout.s_upper.iter().enumerate() {
-                    ws.it.vu[k] = y[layout.slack_row[sk]].max(mult_push);
-                }
-            }
-            None => {
-                ws.it.vl.fill(init);
-                ws.it.vu.fill(init);
-                self.least_squares_multipliers();
-            }
+        // The slacks' multipliers: given by row, else from y (v_L − v_U = −y at a KKT
+        // point), else IPOPT's initial value.
+        let y = warm.and_then(|w| w.y);
+        let (v_lower, v_upper) = warm.map_or((None, None), |w| (w.v_lower, w.v_upper));
+        let slack_mult = |given: Option<&[f64]>, sign: f64, i: usize| match (given, y) {
+            (Some(v), _) => v[i].max(mult_push),
+            (None, Some(y)) => (sign * y[i]).max(mult_push),
+            (None, None) => init,
+        };
+        for (k, &sk) in layout.s_lower.iter().enumerate() {
+            ws.it.vl[k] = slack_mult(v_lower, -1.0, layout.slack_row[sk]);
+        }
+        for (k, &sk) in layout.s_upper.iter().enumerate() {
+            ws.it.vu[k] = slack_mult(v_upper, 1.0, layout.slack_row[sk]);
+        }
+        match y {
+            Some(y) => ws.it.y.copy_from_slice(y),
+            None => self.least_squares_multipliers(),
         }
         Ok(())
     }

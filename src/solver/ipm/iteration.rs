@@ -27,8 +27,8 @@ use super::workspace::{State, Workspace};
 use crate::solver::{Nlp, SolveResult, SolveStatus};
 
 /// A starting point for a re-solve, in the sign convention of [`crate::nlp`].
-/// Slices have the problem's lengths (x, z: n; y: m). Missing multipliers are estimated as
-/// in a cold start.
+/// Slices have the problem's lengths (x, z: n; y, v: m). Missing multipliers are estimated
+/// as in a cold start (the slacks' from y where y is given).
 #[derive(Debug, Clone, Copy)]
 pub struct WarmStart<'a> {
     /// Primal starting point (pushed into the bounds by `warm_start_bound_push`).
@@ -39,6 +39,13 @@ pub struct WarmStart<'a> {
     pub z_lower: Option<&'a [f64]>,
     /// Upper-bound multipliers z_U (n, entries without a bound are ignored).
     pub z_upper: Option<&'a [f64]>,
+    /// Multipliers of the inequality rows' lower bounds g_L ≤ g(x), by row (m, entries of
+    /// rows without a lower bound ignored); without them max(−y,
+    /// `warm_start_mult_bound_push`), or `bound_mult_init_val` without y.
+    pub v_lower: Option<&'a [f64]>,
+    /// Multipliers of the inequality rows' upper bounds g(x) ≤ g_U, by row (m, entries of
+    /// rows without an upper bound ignored); without them from +y, as for `v_lower`.
+    pub v_upper: Option<&'a [f64]>,
 }
 
 /// A stop test asked after every accepted step with the iterate and g(x).

@@ -21,6 +21,10 @@ pub enum StepKind {
     Tiny,
     /// The iterate returned by the restoration phase (`R`).
     Restoration,
+    /// The starting point again, where a solve that ended locally infeasible restarts with
+    /// the monotone barrier rule (`M`, not IPOPT's; see
+    /// [`IpmOptions::monotone_restart`](super::IpmOptions::monotone_restart)).
+    Restart,
 }
 
 impl StepKind {
@@ -34,6 +38,7 @@ impl StepKind {
             StepKind::HTypeSoc => 'H',
             StepKind::Tiny => 'T',
             StepKind::Restoration => 'R',
+            StepKind::Restart => 'M',
         }
     }
 }

@@ -78,6 +78,13 @@ pub struct IpmOptions {
     /// dual and primal infeasibilities relative to their first values, so that μ does not
     /// fall while the iterate is far from feasible. Default 0 (IPOPT's): no safeguard.
     pub adaptive_mu_safeguard_factor: f64,
+    /// With the adaptive barrier update on a problem with bounds: whether a solve that ends
+    /// at a point of local infeasibility (its restoration phase converged to a minimizer of
+    /// the constraint violation) is solved once more from its starting point with the
+    /// monotone rule, in the iterations left (default true). Not IPOPT's: from far-off
+    /// starts the adaptive update drives μ down while the iterate is far from feasible,
+    /// and its restoration phases can end where the monotone rule's do not.
+    pub monotone_restart: bool,
     /// Whether the restoration phase may be entered (default true; it is switched off
     /// inside the restoration phase itself).
     pub restoration: bool,
@@ -121,6 +128,7 @@ impl Default for IpmOptions {
             static_dual_regularization: crate::solver::ipm::kkt::STATIC_DUAL_REGULARIZATION,
             neg_curv_test_tol: 0.0,
             adaptive_mu_safeguard_factor: 0.0,
+            monotone_restart: true,
             restoration: true,
             preallocate_restoration: false,
             preallocate_fallback: false,

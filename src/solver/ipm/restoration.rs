@@ -21,7 +21,14 @@
 //! measured with that test, the physical vertical hop ends on its costlier minimum
 //! (20,975.17 after 88 iterations, against 11,884.72 after 78) and the front flip takes 104
 //! iterations instead of 111. If it instead converges to a minimizer of the infeasibility
-//! with θ above the constraint tolerance, the problem is locally infeasible.
+//! with θ above the constraint tolerance, and the problem has inequality rows, the
+//! restoration problem is solved a second time from the same point of entry, with the
+//! slacks' multipliers IPOPT's (those of the entry point, capped at ρ; the first attempt
+//! starts them at the warm start's floor, which measured better as the first rule). Only if
+//! that attempt ends there too is the point locally infeasible. (Measured with the
+//! iteration's restart, see [`IpmOptions::monotone_restart`]: from 20 perturbed starts per
+//! physical task and seed, seeds 1 and 2, 159 of 160 converge, 155 without both; the second
+//! attempt is what rescues physical front-flip start 9 of seed 1.)
 //!
 //! Back in the original problem, x and the slacks are the restoration's, the constraint
 //! multipliers y the ℓ1 problem's, and the bound multipliers follow IPOPT's rule
@@ -61,6 +68,8 @@ use std::cell::Cell;
 const RHO: f64 = 1000.0;
 /// κ_resto: required reduction of θ before the restoration phase returns.
 const KAPPA_RESTO: f64 = 0.9;
+/// Attempts at the restoration problem from the point of entry (see [`Restoration`]).
+const ATTEMPTS: usize = 2;
 /// Bound multipliers above this after restoration are reset (IPOPT's
 /// `bound_mult_reset_threshold`).
 const BOUND_MULT_RESET: f64 = 1000.0;
@@ -74,6 +83,9 @@ struct RestorationBuffers {
     y0: Vec<f64>,
     zl0: Vec<f64>,
     zu0: Vec<f64>,
+    /// The inequality rows' slack multipliers of the second attempt, by row.
+    vl0: Vec<f64>,
+    vu0: Vec<f64>,
     g_orig: Vec<f64>,
     /// The bound-multiplier step of the return to the original problem (its x, s and y
     /// parts unused).
@@ -90,6 +102,8 @@ impl RestorationBuffers {
             y0: vec![0.0; m],
             zl0: vec![0.0; n + 2 * m],
             zu0: vec![0.0; n + 2 * m],
+            vl0: vec![0.0; m],
+            vu0: vec![0.0; m],
             g_orig: vec![0.0; m],
             dz: Iterate::zeros(layout),
         }
@@ -295,6 +309,13 @@ impl<K: KktSolver> Restoration<K> {
         // that converged on 20 / 20 / 16 / 17 against 20 / 20 / 19 / 19, and μ_R over the
         // slack's distance on 15 / 16 back and front flips.
         b.y0.fill(0.0);
+        // The second attempt's slack multipliers: IPOPT's, the entry point's capped at ρ.
+        b.vl0.fill(0.0);
+        b.vu0.fill(0.0);
+        for bound in layout.bounds().filter(|b| b.on_slack) {
+            let v0 = if bound.lower { &mut b.vl0 } else { &mut b.vu0 };
+            v0[layout.slack_row[bound.index]] = bound.mult(it).min(RHO);
+        }
     }
 }
 
@@ -339,6 +360,8 @@ impl<K: KktSolver> RestorationPhase for Restoration<K> {
             y0,
             zl0,
             zu0,
+            vl0,
+            vu0,
             g_orig,
             dz,
         } = &mut self.buf;
@@ -355,54 +378,75 @@ impl<K: KktSolver> RestorationPhase for Restoration<K> {
         if inner.set_options(inner_opts).is_err() || inner.refresh_bounds(&resto_nlp).is_err() {
             return (Err(Outcome::NumericalFailure), 0);
         }
-        let warm = WarmStart {
-            x: x0,
-            y: Some(y0),
-            z_lower: Some(zl0),
-            z_upper: Some(zu0),
-        };
-        let filter = entry.filter;
-        // The log shows the original problem's f and ‖c‖∞ at the restoration's iterates, as
-        // IPOPT's: from the entry point, then from each accepted step (the hook).
-        let shown = Cell::new((entry.f, inf_norm(entry.c)));
-        let mut forward = |r: &IterationRecord| {
-            let mut r = *r;
-            r.restoration = true;
-            (r.objective, r.inf_pr) = shown.get();
-            callback(&r);
-        };
-        let mut hook = |iit: &Iterate, ig: &[f64]| -> bool {
-            let (theta, theta_inf) = original_theta(layout, iit, ig, g_orig);
-            let Ok(f) = nlp.objective(&iit.x[..n]) else {
-                shown.set((f64::NAN, theta_inf));
-                return false;
+        let mut used = 0;
+        let mut failed = None;
+        for attempt in 0..ATTEMPTS {
+            let second = attempt > 0;
+            let warm = WarmStart {
+                x: x0,
+                y: Some(y0),
+                z_lower: Some(zl0),
+                z_upper: Some(zu0),
+                v_lower: second.then_some(&vl0[..]),
+                v_upper: second.then_some(&vu0[..]),
             };
-            shown.set((f, theta_inf));
-            if theta > KAPPA_RESTO * theta_r {
-                return false;
+            if second {
+                let mut o = inner.options.clone();
+                o.max_iter = entry.iterations_left - used;
+                if inner.set_options(o).is_err() {
+                    return (Err(Outcome::NumericalFailure), used);
+                }
             }
-            let phi = barrier_objective(layout, f, &iit.x[..n], &iit.s, mu);
-            phi.is_finite() && filter.acceptable(theta, phi)
-        };
-        let (outcome, used) = inner.run(
-            &resto_nlp,
-            Some(warm),
-            &mut forward,
-            Some(&mut hook),
-            iter_offset,
-            &mut NoRestoration,
-        );
-        let failed = match outcome {
-            Outcome::Stopped => None,
-            Outcome::Converged => {
-                let (_, theta_inf) =
-                    original_theta(layout, inner.iterate(), inner.constraint_values(), g_orig);
-                (theta_inf > entry.options.constr_viol_tol).then_some(Outcome::Infeasible)
+            let filter = entry.filter;
+            // The log shows the original problem's f and ‖c‖∞ at the restoration's iterates,
+            // as IPOPT's: from the entry point, then from each accepted step (the hook).
+            let shown = Cell::new((entry.f, inf_norm(entry.c)));
+            let mut forward = |r: &IterationRecord| {
+                let mut r = *r;
+                r.restoration = true;
+                (r.objective, r.inf_pr) = shown.get();
+                callback(&r);
+            };
+            let mut hook = |iit: &Iterate, ig: &[f64]| -> bool {
+                let (theta, theta_inf) = original_theta(layout, iit, ig, g_orig);
+                let Ok(f) = nlp.objective(&iit.x[..n]) else {
+                    shown.set((f64::NAN, theta_inf));
+                    return false;
+                };
+                shown.set((f, theta_inf));
+                if theta > KAPPA_RESTO * theta_r {
+                    return false;
+                }
+                let phi = barrier_objective(layout, f, &iit.x[..n], &iit.s, mu);
+                phi.is_finite() && filter.acceptable(theta, phi)
+            };
+            let (outcome, u) = inner.run(
+                &resto_nlp,
+                Some(warm),
+                &mut forward,
+                Some(&mut hook),
+                iter_offset + used,
+                &mut NoRestoration,
+            );
+            used += u;
+            failed = match outcome {
+                Outcome::Stopped => None,
+                Outcome::Converged => {
+                    let (_, theta_inf) =
+                        original_theta(layout, inner.iterate(), inner.constraint_values(), g_orig);
+                    (theta_inf > entry.options.constr_viol_tol).then_some(Outcome::Infeasible)
+                }
+                Outcome::MaxIterations => Some(Outcome::MaxIterations),
+                Outcome::NumericalFailure => Some(Outcome::NumericalFailure),
+                Outcome::Infeasible | Outcome::RestorationNeeded => Some(Outcome::Infeasible),
+            };
+            let retry = failed == Some(Outcome::Infeasible)
+                && layout.bounds().any(|b| b.on_slack)
+                && used < entry.iterations_left;
+            if !retry {
+                break;
             }
-            Outcome::MaxIterations => Some(Outcome::MaxIterations),
-            Outcome::NumericalFailure => Some(Outcome::NumericalFailure),
-            Outcome::Infeasible | Outcome::RestorationNeeded => Some(Outcome::Infeasible),
-        };
+        }
         if let Some(o) = failed {
             return (Err(o), used);
         }

@@ -7,8 +7,8 @@ use super::IpmError;
 use super::iteration::Iteration;
 pub use super::iteration::WarmStart;
 use super::kkt::{KktSolver, SparseLdl};
-use super::log::IterationRecord;
-use super::options::IpmOptions;
+use super::log::{IterationRecord, StepKind};
+use super::options::{IpmOptions, MuStrategy};
 use super::problem::check_dim;
 use super::restoration::Restoration;
 use crate::solver::{Nlp, SolveResult, SolveStatus};
@@ -98,13 +98,51 @@ impl<K: KktSolver> IpmSolver<K> {
             if let Some(z) = w.z_upper {
                 check_dim("warm start z_upper", z.len(), core.layout.n)?;
             }
+            if let Some(v) = w.v_lower {
+                check_dim("warm start v_lower", v.len(), core.layout.m)?;
+            }
+            if let Some(v) = w.v_upper {
+                check_dim("warm start v_upper", v.len(), core.layout.m)?;
+            }
         }
         let mut noop = |_: &IterationRecord| {};
         let callback: &mut dyn FnMut(&IterationRecord) = match callback {
             Some(c) => c,
             None => &mut noop,
         };
-        let (outcome, iterations) = core.run(nlp, warm, callback, None, 0, &mut self.restoration);
+        let (mut outcome, mut iterations) =
+            core.run(nlp, warm, callback, None, 0, &mut self.restoration);
+        if outcome == Outcome::Infeasible
+            && core.options.monotone_restart
+            && core.options.mu_strategy == MuStrategy::Adaptive
+            && core.ws.it.bound_count() > 0
+            && iterations < core.options.max_iter
+        {
+            // The same start once more with the monotone rule, in the iterations left; its
+            // first record (the starting point) is marked as the restart.
+            let options = core.options.clone();
+            core.set_options(IpmOptions {
+                mu_strategy: MuStrategy::Monotone,
+                max_iter: options.max_iter - iterations,
+                ..options.clone()
+            })?;
+            let offset = iterations;
+            let mut marked = |r: &IterationRecord| {
+                if r.iter == offset && r.step_kind == StepKind::Initial {
+                    callback(&IterationRecord {
+                        step_kind: StepKind::Restart,
+                        ..*r
+                    });
+                } else {
+                    callback(r);
+                }
+            };
+            let (again, used) =
+                core.run(nlp, warm, &mut marked, None, offset, &mut self.restoration);
+            core.set_options(options)?;
+            outcome = again;
+            iterations += used;
+        }
         let status = match outcome {
             Outcome::Converged => SolveStatus::Converged,
             Outcome::MaxIterations => SolveStatus::MaxIterations,
