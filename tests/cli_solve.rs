@@ -73,6 +73,15 @@ fn solve_rejects_what_it_cannot_do() {
     let out = hopper(&[
         "solve",
         "vertical-hop",
+        "--no-monotone-restart",
+        "--mu-strategy",
+        "monotone",
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("adaptive barrier update"));
+    let out = hopper(&[
+        "solve",
+        "vertical-hop",
         "--max-iter",
         "2",
         "-q",
