@@ -31,6 +31,8 @@ use faer::sparse::linalg::lu::{LuRef, LuSymbolicParams, NumericLu, SymbolicLu};
 use faer::sparse::linalg::{SupernodalThreshold, lu::factorize_symbolic_lu};
 use faer::sparse::{SparseColMatRef, SymbolicSparseColMatRef};
 use faer::{Conj, MatMut, Par};
+use rand_chacha::ChaCha8Rng;
+use rand_chacha::rand_core::{Rng, SeedableRng};
 
 use super::refine::Equilibrated;
 use super::{Inertia, KktError, KktPattern, KktSolver, PivotingFallback};
@@ -141,27 +143,30 @@ impl LuSolve {
     /// primal diagonal dominates). Measured: without it the first factorization of the
     /// physical vertical hop's restoration phase allocated 72 times, a later one twice.
     fn size_numeric_storage(&mut self) {
-        let mut state = 0x9E37_79B9_7F4A_7C15u64;
+        let mut rng = ChaCha8Rng::seed_from_u64(0);
         for _ in 0..STORAGE_TRIALS {
             for v in &mut self.full_values {
-                // SplitMix64: a uniform value in [−1, 1) from the top 53 bits.
-                state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
-                let mut z = state;
-                z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-                z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-                z ^= z >> 31;
-                *v = (z >> 11) as f64 / (1u64 << 52) as f64 - 1.0;
+                // Uniform in [−1, 1) from 53 random bits.
+                *v = (rng.next_u64() >> 11) as f64 / (1u64 << 52) as f64 - 1.0;
             }
-            let mat = SparseColMatRef::new(self.full.symbolic(), &self.full_values);
             // A failure (a singular draw, or no memory) only leaves the storage to grow later.
-            let _ = self.symbolic.factorize_numeric_lu(
+            let _ = self.factor_full_values();
+        }
+    }
+
+    /// The LU of `full_values` (the full structure's values) into `numeric`; whether it
+    /// succeeded.
+    fn factor_full_values(&mut self) -> bool {
+        let mat = SparseColMatRef::new(self.full.symbolic(), &self.full_values);
+        self.symbolic
+            .factorize_numeric_lu(
                 &mut self.numeric,
                 mat,
                 Par::Seq,
                 MemStack::new(&mut self.factor_mem),
                 Default::default(),
-            );
-        }
+            )
+            .is_ok()
     }
 
     /// Computes the LU of the current scaled matrix if it is not yet.
@@ -172,17 +177,7 @@ impl LuSolve {
         for (v, &p) in self.full_values.iter_mut().zip(&self.full.slot) {
             *v = self.scaled[p];
         }
-        let mat = SparseColMatRef::new(self.full.symbolic(), &self.full_values);
-        let ok = self
-            .symbolic
-            .factorize_numeric_lu(
-                &mut self.numeric,
-                mat,
-                Par::Seq,
-                MemStack::new(&mut self.factor_mem),
-                Default::default(),
-            )
-            .is_ok();
+        let ok = self.factor_full_values();
         self.lu = Some(ok);
         ok
     }
