@@ -11,6 +11,11 @@
 //! hop, the forward hop, the back flip and the front flip, the one failure being start 8
 //! of seed 2 on the back flip, outside the starts taken here.
 //!
+//! Two more starts are ones that converge only through the local-infeasibility fallbacks
+//! (README, *Local infeasibility*): back-flip start 9 of seed 1 needs the monotone restart
+//! (without it, `infeasible` after 541 iterations; with it, 749 iterations to the task's
+//! minimum), front-flip start 9 of seed 1 the restoration phase's second attempt (436).
+//!
 //! The guesses are deterministic (seeded), and so is the solver.
 
 use hopper::app::multistart::{MultiStartOptions, perturbed_guess};
@@ -22,6 +27,9 @@ use rayon::prelude::*;
 const SEEDS: [u64; 5] = [1, 2, 3, 4, 5];
 /// Perturbed starts per seed (starts 1..=STARTS; start 0 would be the reference guess).
 const STARTS: usize = 2;
+/// Starts (task, seed, start) that only the fallbacks rescue.
+const RESCUED: [(&str, u64, usize); 2] =
+    [("back-flip-physical", 1, 9), ("front-flip-physical", 1, 9)];
 
 #[test]
 fn every_physical_task_converges_from_every_perturbed_start() {
@@ -33,6 +41,7 @@ fn every_physical_task_converges_from_every_perturbed_start() {
                 .iter()
                 .flat_map(move |&seed| (1..=STARTS).map(move |start| (name, seed, start)))
         })
+        .chain(RESCUED)
         .collect();
     // One parallel pass over every task's starts (they differ in cost by 10×).
     let outcomes: Vec<(&str, u64, usize, String)> = runs
@@ -73,6 +82,7 @@ fn every_physical_task_converges_from_every_perturbed_start() {
     // Every task had its starts.
     for name in PHYSICAL_TASKS {
         let n = outcomes.iter().filter(|(t, ..)| *t == name).count();
-        assert_eq!(n, SEEDS.len() * STARTS, "{name}");
+        let rescued = RESCUED.iter().filter(|(t, ..)| *t == name).count();
+        assert_eq!(n, SEEDS.len() * STARTS + rescued, "{name}");
     }
 }
