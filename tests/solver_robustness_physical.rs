@@ -1,7 +1,8 @@
 //! Robustness of the native solver with its defaults on the physical tasks (PROBLEM.md §6,
 //! Hermite–Simpson, `lu-solve`) from perturbed initial guesses: the starts of `hopper solve
-//! TASK --starts N --sigma 0.1 --seed S` (states perturbed by 10% of 1 + |r|, random
-//! controls of 10% of the torque limits), several starts from each of several seeds.
+//! TASK --starts N --sigma 0.1 --seed S` (states perturbed by 10% of 1 + |r|, controls
+//! normal with a standard deviation of 10% of the torque limits), several starts from each
+//! of several seeds.
 //!
 //! Every start converges on every physical task, which is what "at least 99%" means for
 //! the [`STARTS`] × [`SEEDS`] starts a task gets here (one failure would be 90%). These
