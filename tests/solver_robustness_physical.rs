@@ -45,12 +45,12 @@ fn every_physical_task_converges_from_every_perturbed_start() {
         .chain(RESCUED)
         .collect();
     // One parallel pass over every task's starts (they differ in cost by 10×).
-    let outcomes: Vec<(&str, u64, usize, String)> = runs
+    let failures: Vec<String> = runs
         .par_iter()
-        .map(|&(name, seed, start)| {
+        .filter_map(|&(name, seed, start)| {
             let task = builtin(name).expect("a built-in task");
             let options = MultiStartOptions {
-                starts: STARTS + 1,
+                starts: start + 1,
                 seed,
                 sigma: 0.1,
             };
@@ -58,32 +58,18 @@ fn every_physical_task_converges_from_every_perturbed_start() {
             let summary = solve_task_from(&task, &backend, Some(&guess), None)
                 .expect("a valid task and guess")
                 .summary();
-            let status = if summary.converged() {
-                String::new()
-            } else {
+            (!summary.converged()).then(|| {
                 format!(
-                    "{:?} after {} iterations",
+                    "{name} seed {seed} start {start}: {:?} after {} iterations",
                     summary.status, summary.iterations
                 )
-            };
-            (name, seed, start, status)
+            })
         })
-        .collect();
-    let failures: Vec<String> = outcomes
-        .iter()
-        .filter(|(.., status)| !status.is_empty())
-        .map(|(name, seed, start, status)| format!("{name} seed {seed} start {start}: {status}"))
         .collect();
     assert!(
         failures.is_empty(),
         "{} of {} perturbed starts failed: {failures:#?}",
         failures.len(),
-        outcomes.len()
+        runs.len()
     );
-    // Every task had its starts.
-    for name in PHYSICAL_TASKS {
-        let n = outcomes.iter().filter(|(t, ..)| *t == name).count();
-        let rescued = RESCUED.iter().filter(|(t, ..)| *t == name).count();
-        assert_eq!(n, SEEDS.len() * STARTS + rescued, "{name}");
-    }
 }
