@@ -134,3 +134,37 @@ fn built_in_tasks_have_the_unweighted_cost() {
         assert_eq!(nlp.cost_scale(), 1.0, "{name}");
     }
 }
+
+/// The iteration targets of the solver (issue 10) from the reference guesses, with
+/// `hopper solve`'s default options (the objective-scaled curvature test among them):
+/// the pure-dynamics task and the hops in ≤ 10 iterations, the front flip in ≤ 20 and the
+/// back flip in ≤ 25, each to the lowest minimum known from its reference guess. The
+/// counts measured: 7 / 7 / 8 / 11 / 13 (with the inertia test alone 7 / 7 / 8 / 18 / 43).
+#[test]
+fn paper_tasks_meet_the_iteration_targets() {
+    use hopper::app::pipeline::{Backend, default_native_options, solve_task};
+    let cases = [
+        ("dynamics", 10, 2770.064991),
+        ("vertical-hop", 10, 5537.699381),
+        ("forward-hop", 10, 5724.579997),
+        ("front-flip", 20, 27751.142371),
+        ("back-flip", 25, 21613.838657),
+    ];
+    let backend = Backend::native(default_native_options());
+    for (name, limit, cost) in cases {
+        let task = builtin(name).expect("built-in task");
+        let outcome = solve_task(&task, &backend, None).expect("solve runs");
+        assert_eq!(outcome.result.status, SolveStatus::Converged, "{name}");
+        let its = outcome.result.iterations;
+        assert!(its <= limit, "{name}: {its} iterations (target {limit})");
+        let found = outcome
+            .file
+            .solver
+            .cost
+            .expect("a converged solve has a cost");
+        assert!(
+            (found - cost).abs() <= 1e-6 * cost,
+            "{name}: cost {found}, the reference's minimum is {cost}"
+        );
+    }
+}

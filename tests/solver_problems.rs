@@ -654,19 +654,74 @@ fn nonconvex_problem_uses_inertia_correction() {
 /// start W = diag(1, −0.97) has the wrong inertia, but the Newton step d = −W⁻¹∇f has
 /// positive curvature, dᵀWd = 0.980 ‖d‖².
 fn saddle() -> Problem {
+    scaled_saddle(1.0)
+}
+
+/// [`saddle`]'s objective times `c > 0`: the same minima and Newton steps, W = c·diag(1,
+/// −0.97), dᵀWd = 0.980 c ‖d‖².
+fn scaled_saddle(c: f64) -> Problem {
     unconstrained(
         [1.0, 0.1],
-        Box::new(|x| 0.5 * x[0] * x[0] - 0.5 * x[1] * x[1] + 0.25 * x[1].powi(4)),
-        Box::new(|x, g| {
-            g[0] = x[0];
-            g[1] = -x[1] + x[1].powi(3);
+        Box::new(move |x| c * (0.5 * x[0] * x[0] - 0.5 * x[1] * x[1] + 0.25 * x[1].powi(4))),
+        Box::new(move |x, g| {
+            g[0] = c * x[0];
+            g[1] = c * (-x[1] + x[1].powi(3));
         }),
         pattern(&[(0, 0), (1, 1)]),
-        Box::new(|x, s, _, v| {
-            v[0] = s;
-            v[1] = s * (-1.0 + 3.0 * x[1] * x[1]);
+        Box::new(move |x, s, _, v| {
+            v[0] = c * s;
+            v[1] = c * s * (-1.0 + 3.0 * x[1] * x[1]);
         }),
     )
+}
+
+#[test]
+fn objective_scaled_curvature_test_follows_the_objective_and_skips_inequalities() {
+    // The first step's record: whether the first factorization's direction was kept.
+    let first = |p: &Problem, options: IpmOptions| {
+        let (r, log) = solve_logged(p, options);
+        assert_eq!(r.status, SolveStatus::Converged);
+        (log[1].regularization, log[1].factorizations)
+    };
+    let relative = |kappa: f64| IpmOptions {
+        neg_curv_test_relative: kappa,
+        ..IpmOptions::default()
+    };
+    // The weakest curvature of f at the start is W₀₀ = c, so α_n = κ c against the
+    // direction's 0.980 c: kept below κ = 0.980 and rejected above it, whatever c.
+    for c in [1e-2, 1.0, 1e2] {
+        let p = scaled_saddle(c);
+        assert_eq!(first(&p, relative(0.9)), (None, 1), "c = {c}");
+        let (reg, facs) = first(&p, relative(1.1));
+        assert!(reg.is_some() && facs >= 2, "c = {c}");
+    }
+    // An absolute α_n does not follow the objective: 0.9 rejects the direction at c = 0.01.
+    let absolute = IpmOptions {
+        neg_curv_test_tol: 0.9,
+        ..IpmOptions::default()
+    };
+    let (reg, facs) = first(&scaled_saddle(1e-2), absolute.clone());
+    assert!(reg.is_some() && facs >= 2);
+    // Where both are set the absolute α_n decides: 0.9 keeps the direction at c = 1 that
+    // κ = 1.1 alone rejects.
+    let both = IpmOptions {
+        neg_curv_test_relative: 1.1,
+        ..absolute
+    };
+    assert_eq!(first(&saddle(), both), (None, 1));
+    // A problem with a (far, inactive) bound has inequalities: the relative test is off and
+    // the step needs δ_w as with the inertia test alone.
+    let mut bounded = saddle();
+    bounded.x_l[0] = -10.0;
+    let (reg, facs) = first(&bounded, relative(0.9));
+    assert!(reg.is_some() && facs >= 2);
+    assert!(matches!(
+        IpmSolver::<hopper::solver::ipm::kkt::SparseLdl>::new(&saddle(), relative(f64::NAN)),
+        Err(IpmError::InvalidOption {
+            name: "neg_curv_test_relative",
+            ..
+        })
+    ));
 }
 
 #[test]

@@ -108,9 +108,20 @@ pub fn replay(file: &SolutionFile) -> Result<Simulation, PipelineError> {
 /// most one more Newton step.
 pub const DEFAULT_CONSTR_VIOL_TOL: f64 = 1e-11;
 
+/// `hopper`'s κ_n of the objective-scaled curvature test
+/// ([`IpmOptions::neg_curv_test_relative`](crate::solver::ipm::IpmOptions::neg_curv_test_relative)),
+/// which runs on the problems without inequalities (the paper's tasks): α_n = the cost's
+/// weakest curvature (R = 1 on the controls, times the cost scale h/0.01). From the
+/// reference guesses the five paper tasks take 7 / 7 / 8 / 11 / 13 iterations with it
+/// against 7 / 7 / 8 / 18 / 43, to the same minima; from 500 perturbed starts each (σ 0.1,
+/// seeds 1–5) the back flip converges from 499 instead of 494, in a mean of 65 iterations
+/// instead of 104, the others from as many as before (README, Performance).
+pub const DEFAULT_NEG_CURV_TEST_RELATIVE: f64 = 1.0;
+
 /// The native solver's options as `hopper solve` uses them by default: IPOPT's defaults with
-/// [`DEFAULT_CONSTR_VIOL_TOL`] and IPOPT's adaptive barrier update
-/// ([`MuStrategy::Adaptive`](crate::solver::ipm::MuStrategy::Adaptive)). The paper's tasks
+/// [`DEFAULT_CONSTR_VIOL_TOL`], IPOPT's adaptive barrier update
+/// ([`MuStrategy::Adaptive`](crate::solver::ipm::MuStrategy::Adaptive)) and the curvature
+/// test of [`DEFAULT_NEG_CURV_TEST_RELATIVE`] on problems without inequalities. The paper's tasks
 /// have no bounds, so the barrier strategy does not change them; the Hermite–Simpson
 /// physical tasks take 78 / 23 / 25 / 111 iterations with it (and [`LinearSolver::Auto`]'s
 /// LU solves) against the monotone rule's 426 / 414 / 49 / 559 (with `SparseLdl`), and
@@ -119,6 +130,7 @@ pub fn default_native_options() -> crate::solver::ipm::IpmOptions {
     crate::solver::ipm::IpmOptions {
         constr_viol_tol: DEFAULT_CONSTR_VIOL_TOL,
         mu_strategy: crate::solver::ipm::MuStrategy::Adaptive,
+        neg_curv_test_relative: DEFAULT_NEG_CURV_TEST_RELATIVE,
         ..Default::default()
     }
 }

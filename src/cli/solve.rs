@@ -122,13 +122,16 @@ pub struct SolveArgs {
     /// Barrier-parameter update rule.
     #[arg(long, value_enum, default_value_t = MuChoice::Adaptive)]
     pub mu_strategy: MuChoice,
-    /// IPOPT's `neg_curv_test_tol` α_n (Zavala & Chiang 2014), for both solvers: where the
-    /// KKT matrix has the wrong inertia, keep its direction d without perturbing the
-    /// Hessian if dᵀ(W + Σ + δ_w I)d ≥ α_n‖d‖². 0 (the default, IPOPT's) tests the inertia
-    /// alone. A heuristic that changes the path: on the paper's back flip 1e-12 takes 17
-    /// iterations instead of 43, but the front flip then ends at a 63% costlier minimum.
-    #[arg(long, value_name = "ALPHA", default_value_t = 0.0, value_parser = super::physics::parse_non_negative)]
-    pub neg_curv_test_tol: f64,
+    /// IPOPT's `neg_curv_test_tol` α_n (Zavala & Chiang 2014), for both solvers, on every
+    /// problem: where the KKT matrix has the wrong inertia, keep its direction d without
+    /// perturbing the Hessian if dᵀ(W + Σ + δ_w I)d ≥ α_n‖d‖²; 0 tests the inertia alone.
+    /// Without this option IPOPT tests the inertia alone (its default) and the native
+    /// solver runs the test on the problems without inequalities only (the paper's tasks),
+    /// with α_n the cost's weakest curvature (R = 1 times the cost scale h/0.01): the back
+    /// flip then takes 13 iterations instead of 43, to the same minimum. IPOPT's
+    /// recommended 1e-12 sends the front flip to a 63% costlier minimum
+    #[arg(long, value_name = "ALPHA", value_parser = super::physics::parse_non_negative)]
+    pub neg_curv_test_tol: Option<f64>,
     /// IPOPT's `adaptive_mu_safeguard_factor`, for both solvers: with the adaptive barrier
     /// update, keep μ at or above F times the larger of the average dual and primal
     /// infeasibilities relative to their first values, so that μ does not fall while the
@@ -207,7 +210,13 @@ impl SolveArgs {
                     dual_inf_tol: self.dual_inf_tol,
                     max_iter: self.max_iter,
                     mu_strategy,
-                    neg_curv_test_tol: self.neg_curv_test_tol,
+                    // An explicit α_n (0 included) replaces the objective-scaled default.
+                    neg_curv_test_tol: self.neg_curv_test_tol.unwrap_or(0.0),
+                    neg_curv_test_relative: if self.neg_curv_test_tol.is_some() {
+                        0.0
+                    } else {
+                        hopper::app::pipeline::DEFAULT_NEG_CURV_TEST_RELATIVE
+                    },
                     adaptive_mu_safeguard_factor: self.adaptive_mu_safeguard_factor,
                     monotone_restart: !self.no_monotone_restart,
                     ..IpmOptions::default()
@@ -249,11 +258,8 @@ fn ipopt_backend(args: &SolveArgs) -> anyhow::Result<Backend> {
         },
         ..IpoptOptions::default()
     };
-    if args.neg_curv_test_tol > 0.0 {
-        options = options.with_option(
-            "neg_curv_test_tol",
-            OptionValue::Num(args.neg_curv_test_tol),
-        );
+    if let Some(alpha) = args.neg_curv_test_tol.filter(|&a| a > 0.0) {
+        options = options.with_option("neg_curv_test_tol", OptionValue::Num(alpha));
     }
     if args.adaptive_mu_safeguard_factor > 0.0 {
         options = options.with_option(

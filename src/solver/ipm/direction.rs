@@ -83,7 +83,7 @@ impl<K: KktSolver> Iteration<K> {
             }
             if !singular
                 && inertia != expected
-                && self.options.neg_curv_test_tol > 0.0
+                && self.curvature_tol > 0.0
                 && delta_c == 0.0
                 && let Some(ratio) = self.solve_direction(rhs_mu, false)
                 && ratio <= MAX_RESIDUAL_RATIO
@@ -146,7 +146,7 @@ impl<K: KktSolver> Iteration<K> {
             curv += (sigma + delta_w) * d * d;
             norm2 += d * d;
         }
-        curv >= self.options.neg_curv_test_tol * norm2
+        curv >= self.curvature_tol * norm2
     }
 
     /// The gradient of the barrier objective φ_μ into `ws.phi_x`, `ws.phi_s` (0 at fixed

@@ -51,6 +51,7 @@ impl<K: KktSolver> Iteration<K> {
             };
         }
         self.evaluate_current(nlp)?;
+        self.curvature_tol = self.curvature_test_tol(nlp)?;
         let (layout, ws, opts) = (&self.layout, &mut self.ws, &self.options);
         for (k, &i) in layout.slack_row.iter().enumerate() {
             ws.it.s[k] = push_into(ws.g[i], layout.g_l[i], layout.g_u[i], push, frac);
@@ -87,6 +88,47 @@ impl<K: KktSolver> Iteration<K> {
             None => self.least_squares_multipliers(),
         }
         Ok(())
+    }
+
+    /// α_n of the curvature test for this solve: `neg_curv_test_tol` where it is set,
+    /// else `neg_curv_test_relative` times the smallest positive diagonal entry of ∇²f at
+    /// the current x (over the free variables) on a problem without inequalities, else 0.
+    /// Evaluates ∇²f into `ws.hess` (overwritten by the first iteration's Hessian) with y
+    /// set to 0 (set afterwards by the initialization), its diagonal into `ws.diag_x`.
+    fn curvature_test_tol(&mut self, nlp: &dyn Nlp) -> Result<f64, EvalError> {
+        let opts = &self.options;
+        let layout = &self.layout;
+        if opts.neg_curv_test_tol > 0.0 {
+            return Ok(opts.neg_curv_test_tol);
+        }
+        let inequalities =
+            !layout.x_lower.is_empty() || !layout.x_upper.is_empty() || layout.ns() > 0;
+        if opts.neg_curv_test_relative <= 0.0 || inequalities {
+            return Ok(0.0);
+        }
+        let ws = &mut self.ws;
+        ws.it.y.fill(0.0);
+        nlp.hessian_values(&ws.it.x, 1.0, &ws.it.y, &mut ws.hess)?;
+        // The diagonal, duplicate entries summed (into a work vector the least-squares
+        // multipliers overwrite).
+        let diag = &mut ws.diag_x;
+        diag.fill(0.0);
+        for ((&r, &c), &v) in layout.hess.rows.iter().zip(&layout.hess.cols).zip(&ws.hess) {
+            if r == c {
+                diag[r] += v;
+            }
+        }
+        let mut weakest = f64::INFINITY;
+        for (&d, &fixed) in diag.iter().zip(&layout.fixed) {
+            if !fixed && d > 0.0 && d < weakest {
+                weakest = d;
+            }
+        }
+        Ok(if weakest.is_finite() {
+            opts.neg_curv_test_relative * weakest
+        } else {
+            0.0
+        })
     }
 
     /// y from the least-squares problem min ‖∇f + Jᵀy − z‖² (IPOPT's estimate), or 0 if

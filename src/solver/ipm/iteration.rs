@@ -128,6 +128,10 @@ pub(crate) struct Iteration<K: KktSolver> {
     pub(crate) asm: KktAssembly,
     pub(crate) linear: K,
     pub(crate) ws: Workspace,
+    /// α_n of the curvature test in this solve (0: the inertia test alone), set by
+    /// `initialize` from [`IpmOptions::neg_curv_test_tol`] or
+    /// [`IpmOptions::neg_curv_test_relative`].
+    pub(crate) curvature_tol: f64,
 }
 
 impl<K: KktSolver> Iteration<K> {
@@ -153,6 +157,7 @@ impl<K: KktSolver> Iteration<K> {
             asm,
             linear,
             ws,
+            curvature_tol: 0.0,
         })
     }
 

@@ -71,8 +71,20 @@ pub struct IpmOptions {
     /// of the wrong inertia (but nonsingular) is not perturbed when its direction d has
     /// sufficiently positive curvature, dᵀ(W + Σ + δ_w I)d ≥ α_n ‖d‖², the test taken with
     /// the primal regularization (IPOPT's `neg_curv_test_reg yes`). Default 0: the inertia
-    /// test alone (IPOPT's default).
+    /// test alone (IPOPT's default). Where it is > 0 it applies to every problem, and
+    /// [`neg_curv_test_relative`](Self::neg_curv_test_relative) is ignored.
     pub neg_curv_test_tol: f64,
+    /// κ_n of a curvature test scaled by the objective, on problems without inequalities
+    /// (not IPOPT's): where [`neg_curv_test_tol`](Self::neg_curv_test_tol) is 0, κ_n > 0
+    /// and the problem has neither variable bounds nor inequality rows (fixed variables do
+    /// not count), the test above runs with α_n = κ_n · c_f, c_f the smallest positive
+    /// diagonal entry of ∇²f at the starting point (the objective's weakest curvature, in
+    /// its units: scaling f by a factor scales α_n alike). A problem whose ∇²f(x₀) has no
+    /// positive diagonal entry, and every problem with inequalities (the restoration
+    /// problem among them), keeps the inertia test alone. Default 0 (IPOPT's behaviour);
+    /// `hopper`'s default is 1 (README, Performance: it takes the paper's back flip from 43
+    /// iterations to 13 and makes it converge from more perturbed starts).
+    pub neg_curv_test_relative: f64,
     /// IPOPT's `adaptive_mu_safeguard_factor` (undocumented there): with the adaptive
     /// barrier update, μ is kept at or above this factor times the larger of the average
     /// dual and primal infeasibilities relative to their first values, so that μ does not
@@ -127,6 +139,7 @@ impl Default for IpmOptions {
             warm_start_mult_bound_push: 1e-3,
             static_dual_regularization: crate::solver::ipm::kkt::STATIC_DUAL_REGULARIZATION,
             neg_curv_test_tol: 0.0,
+            neg_curv_test_relative: 0.0,
             adaptive_mu_safeguard_factor: 0.0,
             monotone_restart: true,
             restoration: true,
@@ -179,6 +192,13 @@ impl IpmOptions {
             return Err(invalid(
                 "neg_curv_test_tol",
                 self.neg_curv_test_tol,
+                "must be finite and ≥ 0",
+            ));
+        }
+        if !(self.neg_curv_test_relative >= 0.0 && self.neg_curv_test_relative.is_finite()) {
+            return Err(invalid(
+                "neg_curv_test_relative",
+                self.neg_curv_test_relative,
                 "must be finite and ≥ 0",
             ));
         }
