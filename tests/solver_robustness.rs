@@ -5,9 +5,9 @@
 //! The perturbed guesses are deterministic (seeded), and so is the solver, so every run
 //! sees the same starts and the same outcomes; the bound leaves room for one start in 100
 //! to end elsewhere on another platform's floating point. Measured with the defaults
-//! (README, Performance, 2026-12-24): dynamics 199 / 200, both hops 200 / 200, back flip
-//! 199 / 200, front flip 200 / 200 over seeds 1 and 2 (without the line search's filter
-//! reset: 200, 200, 198, 199).
+//! (README, Performance, 2026-12-25): 200 / 200 on every paper task over seeds 1 and 2
+//! (with the inertia test alone in place of the default curvature test: dynamics and back
+//! flip 199 / 200; without the line search's filter reset as well: 200, 200, 198, 199).
 
 use hopper::app::multistart::{MultiStartOptions, solve_multistart};
 use hopper::app::pipeline::{Backend, default_native_options};
