@@ -115,7 +115,7 @@ fn the_stretched_vertical_hop_converges_with_the_time_weighted_cost() {
 
 /// The vertical hop on a 64× finer grid (4,800 knots, 57,596 variables): with the weighted
 /// cost and the static dual regularization scaled by (h / 0.01 s)², the native solver
-/// converges within the 30 iterations (18 measured, as many as IPOPT 3.11) to
+/// converges within the 30 iterations (21 measured; IPOPT 3.11: 18) to
 /// IPOPT's optimum (417,537.5997). With the regularization at its default 1e-10 it took 38,
 /// converging only linearly: refinement could not remove a regularization larger than the
 /// smallest eigenvalues of the KKT matrix's dual block.
