@@ -81,9 +81,9 @@ pub struct IpmOptions {
     /// diagonal entry of ∇²f at the starting point (the objective's weakest curvature, in
     /// its units: scaling f by a factor scales α_n alike). A problem whose ∇²f(x₀) has no
     /// positive diagonal entry, and every problem with inequalities (the restoration
-    /// problem among them), keeps the inertia test alone. Default 0 (IPOPT's behaviour);
-    /// `hopper`'s default is 1 (README, Performance: it takes the paper's back flip from 43
-    /// iterations to 13 and makes it converge from more perturbed starts).
+    /// problem among them), keeps the inertia test alone. Default 0 (IPOPT's behaviour:
+    /// no test); κ_n = 1 asks for at least the objective's own weakest curvature along the
+    /// direction.
     pub neg_curv_test_relative: f64,
     /// IPOPT's `adaptive_mu_safeguard_factor` (undocumented there): with the adaptive
     /// barrier update, μ is kept at or above this factor times the larger of the average
