@@ -101,8 +101,9 @@ impl<K: KktSolver> Iteration<K> {
         if opts.neg_curv_test_tol > 0.0 {
             return Ok(opts.neg_curv_test_tol);
         }
-        let inequalities =
-            !layout.x_lower.is_empty() || !layout.x_upper.is_empty() || layout.ns() > 0;
+        // Every inequality row has a slack with a finite bound, so the bounds are all
+        // the inequalities.
+        let inequalities = layout.bounds().next().is_some();
         if opts.neg_curv_test_relative <= 0.0 || inequalities {
             return Ok(0.0);
         }
