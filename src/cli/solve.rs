@@ -129,7 +129,7 @@ pub struct SolveArgs {
     /// solver runs the test on the problems without inequalities only (the paper's tasks),
     /// with α_n the cost's weakest curvature (R = 1 times the cost scale h/0.01): the back
     /// flip then takes 13 iterations instead of 43, to the same minimum. IPOPT's
-    /// recommended 1e-12 sends the front flip to a 63% costlier minimum
+    /// recommended 1e-12 sends the front flip to a 63% costlier minimum.
     #[arg(long, value_name = "ALPHA", value_parser = super::physics::parse_non_negative)]
     pub neg_curv_test_tol: Option<f64>,
     /// IPOPT's `adaptive_mu_safeguard_factor`, for both solvers: with the adaptive barrier
