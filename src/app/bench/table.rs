@@ -222,10 +222,11 @@ impl std::fmt::Display for BenchReport {
         }
         writeln!(
             f,
-            "{} hardware threads available; solvers: {}; native linear solver: {}",
+            "{} hardware threads available; solvers: {}; native linear solver: {}; native curvature test: α_n = {} × the objective's weakest curvature, on problems without inequalities",
             self.available_parallelism,
             self.solvers.join(", "),
-            self.linear_solver
+            self.linear_solver,
+            crate::app::pipeline::DEFAULT_NEG_CURV_TEST_RELATIVE
         )?;
         if !self.tasks.is_empty() {
             writeln!(f)?;
