@@ -204,6 +204,7 @@ impl SolveArgs {
                     MuChoice::Monotone => MuStrategy::Monotone,
                     MuChoice::Adaptive => MuStrategy::Adaptive,
                 };
+                let defaults = hopper::app::pipeline::default_native_options();
                 let options = IpmOptions {
                     tol: self.tol,
                     constr_viol_tol: self.constr_viol_tol,
@@ -215,11 +216,11 @@ impl SolveArgs {
                     neg_curv_test_relative: if self.neg_curv_test_tol.is_some() {
                         0.0
                     } else {
-                        hopper::app::pipeline::DEFAULT_NEG_CURV_TEST_RELATIVE
+                        defaults.neg_curv_test_relative
                     },
                     adaptive_mu_safeguard_factor: self.adaptive_mu_safeguard_factor,
                     monotone_restart: !self.no_monotone_restart,
-                    ..IpmOptions::default()
+                    ..defaults
                 };
                 options.validate()?;
                 let linear = self

@@ -226,7 +226,7 @@ impl std::fmt::Display for BenchReport {
             self.available_parallelism,
             self.solvers.join(", "),
             self.linear_solver,
-            crate::app::pipeline::DEFAULT_NEG_CURV_TEST_RELATIVE
+            crate::app::pipeline::default_native_options().neg_curv_test_relative
         )?;
         if !self.tasks.is_empty() {
             writeln!(f)?;
