@@ -55,29 +55,27 @@ fn fold_row_max(
     row_max: &mut [f64],
     mut entry: impl FnMut(f64, usize, usize) -> f64,
 ) -> f64 {
+    let n = pattern.dim();
+    let row_max = &mut row_max[..n];
     row_max.fill(0.0);
     let (ptr, rows) = (pattern.col_ptr(), pattern.row_idx());
     let values = &values[..rows.len()];
     let mut all = 0.0f64;
-    // Plain comparisons (not f64::max): NaN entries are caught by the factorization.
-    for j in 0..pattern.dim() {
+    // `if a > r { a } else { r }`: the larger of the two, and `r` where `a` is NaN (NaN
+    // entries are caught by the factorization). Unconditional stores of selects, not
+    // conditional stores, so that the loop has no data-dependent branch.
+    for j in 0..n {
         let mut col = 0.0f64;
         let range = ptr[j]..ptr[j + 1];
         for (&v, &i) in values[range.clone()].iter().zip(&rows[range]) {
             let a = entry(v, i, j).abs();
-            if a > row_max[i] {
-                row_max[i] = a;
-            }
-            if a > col {
-                col = a;
-            }
+            let r = row_max[i];
+            row_max[i] = if a > r { a } else { r };
+            col = if a > col { a } else { col };
         }
-        if col > row_max[j] {
-            row_max[j] = col;
-        }
-        if col > all {
-            all = col;
-        }
+        let r = row_max[j];
+        row_max[j] = if col > r { col } else { r };
+        all = if col > all { col } else { all };
     }
     all
 }
@@ -275,12 +273,15 @@ impl Equilibrated {
         }
         self.refinement.clear_shift();
         row_max(pattern, values, row_max_buf);
+        // Branch-free (the square root of a row that keeps 1 is computed and discarded),
+        // so that the loop vectorizes; `1.0 / 1.0` is exactly 1.
         for (s, &r) in self.scale.iter_mut().zip(row_max_buf.iter()) {
-            *s = if r > 0.0 && r.is_finite() {
-                1.0 / r.sqrt()
+            let root = if r > 0.0 && r.is_finite() {
+                r.sqrt()
             } else {
                 1.0
             };
+            *s = 1.0 / root;
         }
         if self.mode == Equilibration::Ruiz {
             for _ in 0..RUIZ_MAX_PASSES {
@@ -295,9 +296,13 @@ impl Equilibrated {
                     break;
                 }
                 for (s, &r) in self.scale.iter_mut().zip(row_max_buf.iter()) {
-                    if r > 0.0 && r.is_finite() {
-                        *s /= r.sqrt();
-                    }
+                    // `s / 1.0` is exactly `s`: branch-free, as above.
+                    let root = if r > 0.0 && r.is_finite() {
+                        r.sqrt()
+                    } else {
+                        1.0
+                    };
+                    *s /= root;
                 }
             }
         }
