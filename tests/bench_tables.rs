@@ -21,6 +21,7 @@ fn timing(solver: &str, iterations: usize, median_seconds: f64) -> SolverTiming 
         steady_seconds_per_iteration: (iterations > 1)
             .then(|| 0.8 * median_seconds / iterations as f64),
         factorizations: Some(iterations + 2),
+        resolve_median_seconds: (solver == "native-ipm").then_some(0.75 * median_seconds),
     }
 }
 
@@ -114,11 +115,28 @@ fn task_table_cells() {
         "converged",
         " 8 ",
         "8.000",
+        "6.000",
         "1.000",
         "5537.699388",
     ] {
         assert!(hop.contains(cell), "`{cell}` in `{hop}`");
     }
+    // The re-solve column holds 6.000 (native) and `-` (IPOPT), after the median.
+    let header = lines
+        .iter()
+        .find(|l| l.starts_with("task "))
+        .unwrap_or_else(|| panic!("{text}"));
+    let column = |line: &str, name: &str| {
+        let end = header.find(name).map(|i| i + name.len());
+        end.and_then(|e| line.get(..e))
+            .and_then(|l| l.split_whitespace().last())
+            .map(str::to_string)
+    };
+    assert_eq!(
+        column(hop, "re-solve ms").as_deref(),
+        Some("6.000"),
+        "{text}"
+    );
     let ipopt = lines
         .iter()
         .find(|l| l.contains("ipopt ") && !l.contains("native"))
@@ -130,6 +148,7 @@ fn task_table_cells() {
     for cell in ["32.000", "8.000"] {
         assert!(ipopt.contains(cell), "`{cell}` in `{ipopt}`");
     }
+    assert_eq!(column(ipopt, "re-solve ms").as_deref(), Some("-"), "{text}");
     let ratio = lines
         .iter()
         .find(|l| l.contains("native/ipopt"))

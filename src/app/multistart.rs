@@ -14,7 +14,7 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use crate::app::pipeline::{
-    Backend, InitialGuess, SolveError, SolveOutcome, SolveSummary, solve_task_from,
+    Backend, InitialGuess, SolveError, SolveOutcome, SolveSummary, TaskSolver,
 };
 use crate::model::Control;
 use crate::ocp::Task;
@@ -140,9 +140,16 @@ pub fn solve_multistart(
     progress: &(dyn Fn(&StartRecord) + Sync),
 ) -> Result<MultiStartOutcome, SolveError> {
     let starts = options.starts.max(1);
-    let run = |start: usize| -> Result<(StartRecord, SolveOutcome), SolveError> {
+    // One transcription and one solver (its KKT structure analysed, its memory allocated)
+    // per worker, reused for every start the worker takes: the results are those of fresh
+    // solves (TaskSolver's contract), the set-up is paid once. Built here first, so that
+    // an invalid task or backend is reported before any start runs.
+    let first = TaskSolver::new(task, backend)?;
+    let run = |solver: &mut TaskSolver,
+               start: usize|
+     -> Result<(StartRecord, SolveOutcome), SolveError> {
         let guess = perturbed_guess(task, options, start);
-        let outcome = solve_task_from(task, backend, Some(&guess), None)?;
+        let outcome = solver.solve(Some(&guess), None)?;
         let record = StartRecord {
             start,
             solve: outcome.summary(),
@@ -153,9 +160,31 @@ pub fn solve_multistart(
     };
     let results: Vec<Result<(StartRecord, SolveOutcome), SolveError>> =
         if matches!(backend, Backend::Native(..)) {
-            (0..starts).into_par_iter().map(run).collect()
+            // The first worker to ask takes the solver built above; the others build theirs.
+            let spare = std::sync::Mutex::new(Some(first));
+            (0..starts)
+                .into_par_iter()
+                .map_init(
+                    || {
+                        let taken = spare.lock().ok().and_then(|mut s| s.take());
+                        match taken {
+                            Some(s) => Ok(s),
+                            None => TaskSolver::new(task, backend),
+                        }
+                    },
+                    |solver, start| match solver {
+                        Ok(solver) => run(solver, start),
+                        // Cannot happen (the same task and backend built above); reported
+                        // as that construction's error would have been.
+                        Err(_) => {
+                            TaskSolver::new(task, backend).and_then(|mut s| run(&mut s, start))
+                        }
+                    },
+                )
+                .collect()
         } else {
-            (0..starts).map(run).collect()
+            let mut solver = first;
+            (0..starts).map(|start| run(&mut solver, start)).collect()
         };
     let mut records = Vec::with_capacity(starts);
     let mut outcomes = Vec::with_capacity(starts);

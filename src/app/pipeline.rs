@@ -355,17 +355,6 @@ pub fn solve_task(
     solve_task_from(task, backend, None, log)
 }
 
-/// One native solve of `nlp` from its initial point with the KKT solver `K`.
-fn solve_native<K: crate::solver::ipm::kkt::KktSolver>(
-    nlp: &crate::ocp::HopperNlp,
-    options: crate::solver::ipm::IpmOptions,
-    log: Option<&mut dyn FnMut(&crate::solver::ipm::IterationRecord)>,
-) -> Result<crate::solver::SolveResult, SolveError> {
-    let mut solver: crate::solver::ipm::IpmSolver<K> =
-        crate::solver::ipm::IpmSolver::new(nlp, options)?;
-    Ok(solver.solve(nlp, None, log)?)
-}
-
 /// [`solve_task`] from the initial guess `guess` instead of the reference (`None`: the
 /// reference).
 ///
@@ -378,78 +367,219 @@ pub fn solve_task_from(
     log: Option<&mut dyn FnMut(&crate::solver::ipm::IterationRecord)>,
 ) -> Result<SolveOutcome, SolveError> {
     let start = std::time::Instant::now();
-    let mut nlp = crate::ocp::HopperNlp::new(task.clone())?;
-    if let Some(g) = guess {
-        g.check(task)?;
-        nlp.set_initial_trajectory(&g.x, &g.u, &g.lambda);
+    TaskSolver::new(task, backend)?.solve_since(start, guess, log)
+}
+
+/// The native solver of a [`TaskSolver`], by KKT linear solver (boxed: the solvers differ
+/// in size by kilobytes).
+#[derive(Debug)]
+enum NativeSolver {
+    SparseLdl(Box<crate::solver::ipm::IpmSolver<crate::solver::ipm::kkt::SparseLdl>>),
+    BalancedLdl(Box<crate::solver::ipm::IpmSolver<crate::solver::ipm::kkt::BalancedLdl>>),
+    LuSolve(Box<crate::solver::ipm::IpmSolver<crate::solver::ipm::kkt::LuSolve>>),
+    PivotingFallback(Box<crate::solver::ipm::IpmSolver<crate::solver::ipm::kkt::PivotingFallback>>),
+    BlockLdl(Box<crate::solver::ipm::IpmSolver<crate::solver::ipm::kkt::AutoKkt>>),
+}
+
+impl NativeSolver {
+    /// The solver of `linear` for `nlp` (`lu`: the problem is one that `Auto` gives the LU's
+    /// directions, see [`LinearSolver::Auto`]), its structure analysed.
+    fn new(
+        nlp: &crate::ocp::HopperNlp,
+        options: crate::solver::ipm::IpmOptions,
+        linear: LinearSolver,
+        lu: bool,
+    ) -> Result<Self, SolveError> {
+        use crate::solver::ipm::IpmSolver;
+        Ok(match (linear, lu) {
+            (LinearSolver::SparseLdl, _) => {
+                Self::SparseLdl(Box::new(IpmSolver::new(nlp, options)?))
+            }
+            (LinearSolver::BalancedLdl, _) | (LinearSolver::Auto, false) => {
+                Self::BalancedLdl(Box::new(IpmSolver::new(nlp, options)?))
+            }
+            (LinearSolver::LuSolve, _) | (LinearSolver::Auto, true) => {
+                Self::LuSolve(Box::new(IpmSolver::new(nlp, options)?))
+            }
+            (LinearSolver::PivotingFallback, _) => {
+                Self::PivotingFallback(Box::new(IpmSolver::new(nlp, options)?))
+            }
+            (LinearSolver::BlockLdl, _) => Self::BlockLdl(Box::new(IpmSolver::new(nlp, options)?)),
+        })
     }
-    // The NLP's objective is the §4 cost times `scale` (HopperNlp::cost_scale): its dual
-    // residual and complementarity are the §4 problem's times `scale`, so their tolerances
-    // are scaled alike and the §4 criteria are what a converged solve meets. On a finer
-    // grid the smallest eigenvalues of the KKT matrix's dual block shrink like h² (the foot
-    // pins against the collocation of the positions), below the native solver's static
-    // regularization, which refinement then cannot remove: the directions become inexact
-    // and the iterations converge only linearly (4,800 knots: 38 iterations, and none at
-    // 19,200). Scaled by scale², the regularization stays below them.
-    let scale = nlp.cost_scale();
-    let result = match backend {
-        Backend::Native(options, linear) => {
-            let options = crate::solver::ipm::IpmOptions {
+
+    /// One solve of `nlp` from its initial point.
+    fn solve(
+        &mut self,
+        nlp: &crate::ocp::HopperNlp,
+        log: Option<&mut dyn FnMut(&crate::solver::ipm::IterationRecord)>,
+    ) -> Result<crate::solver::SolveResult, SolveError> {
+        Ok(match self {
+            Self::SparseLdl(s) => s.solve(nlp, None, log)?,
+            Self::BalancedLdl(s) => s.solve(nlp, None, log)?,
+            Self::LuSolve(s) => s.solve(nlp, None, log)?,
+            Self::PivotingFallback(s) => s.solve(nlp, None, log)?,
+            Self::BlockLdl(s) => s.solve(nlp, None, log)?,
+        })
+    }
+}
+
+/// A task transcribed once, with its solver built once (for the native solver: its KKT
+/// structure analysed and its memory allocated), solved from as many initial guesses as
+/// asked: what a multi-start, a benchmark's repeated solves and, later, warm-started
+/// re-solves pay only once. Every solve gives the result of a fresh [`solve_task_from`]
+/// from the same guess, to the bit (the native solver keeps no state from one solve to the
+/// next that its iterates depend on; `tests/task_solver.rs`).
+pub struct TaskSolver {
+    task: Task,
+    /// The backend's name in solution files.
+    solver_name: &'static str,
+    nlp: crate::ocp::HopperNlp,
+    /// The transcription's own initial point (the reference guess).
+    reference: Vec<f64>,
+    /// The NLP's cost scale (see [`TaskSolver::new`]).
+    scale: f64,
+    engine: Engine,
+}
+
+/// What solves a [`TaskSolver`]'s NLP.
+#[derive(Debug)]
+enum Engine {
+    /// The native solver, built once.
+    Native(NativeSolver),
+    /// IPOPT with the task's scaled options (it builds its problem on every solve).
+    #[cfg(feature = "ipopt")]
+    Ipopt(crate::solver::ipopt::IpoptOptions),
+}
+
+impl std::fmt::Debug for TaskSolver {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("TaskSolver")
+            .field("task", &self.task.name)
+            .field("solver", &self.solver_name)
+            .field("engine", &self.engine)
+            .finish_non_exhaustive()
+    }
+}
+
+impl TaskSolver {
+    /// Transcribes `task` and builds `backend`'s solver for it.
+    ///
+    /// # Errors
+    /// [`SolveError::Task`] for an invalid task, [`SolveError::Native`] for options the
+    /// native solver rejects.
+    pub fn new(task: &Task, backend: &Backend) -> Result<Self, SolveError> {
+        use crate::solver::Nlp;
+        let nlp = crate::ocp::HopperNlp::new(task.clone())?;
+        let mut reference = vec![0.0; nlp.num_variables()];
+        nlp.initial_point(&mut reference);
+        // The NLP's objective is the §4 cost times `scale` (HopperNlp::cost_scale): its dual
+        // residual and complementarity are the §4 problem's times `scale`, so their
+        // tolerances are scaled alike and the §4 criteria are what a converged solve meets.
+        // On a finer grid the smallest eigenvalues of the KKT matrix's dual block shrink like
+        // h² (the foot pins against the collocation of the positions), below the native
+        // solver's static regularization, which refinement then cannot remove: the
+        // directions become inexact and the iterations converge only linearly (4,800
+        // knots: 38 iterations, and none at 19,200). Scaled by scale², the regularization
+        // stays below them.
+        let scale = nlp.cost_scale();
+        let engine = match backend {
+            Backend::Native(options, linear) => {
+                let options = crate::solver::ipm::IpmOptions {
+                    dual_inf_tol: options.dual_inf_tol * scale,
+                    compl_inf_tol: options.compl_inf_tol * scale,
+                    static_dual_regularization: options.static_dual_regularization
+                        * scale.min(1.0).powi(2),
+                    ..options.clone()
+                };
+                // The task's physical options are what give the NLP its inequalities
+                // (variable bounds and inequality rows; the knee actuation only fixes
+                // variables).
+                let lu = task.scheme == crate::ocp::Scheme::HermiteSimpson || task.options.any();
+                Engine::Native(NativeSolver::new(&nlp, options, *linear, lu)?)
+            }
+            #[cfg(feature = "ipopt")]
+            Backend::Ipopt(options) => Engine::Ipopt(crate::solver::ipopt::IpoptOptions {
                 dual_inf_tol: options.dual_inf_tol * scale,
                 compl_inf_tol: options.compl_inf_tol * scale,
-                static_dual_regularization: options.static_dual_regularization
-                    * scale.min(1.0).powi(2),
                 ..options.clone()
-            };
-            use crate::ocp::Scheme;
-            use crate::solver::ipm::kkt::{
-                AutoKkt, BalancedLdl, LuSolve, PivotingFallback, SparseLdl,
-            };
-            // The task's physical options are what give the NLP its inequalities (variable
-            // bounds and inequality rows; the knee actuation only fixes variables).
-            let lu = task.scheme == Scheme::HermiteSimpson || task.options.any();
-            match (linear, lu) {
-                (LinearSolver::SparseLdl, _) => solve_native::<SparseLdl>(&nlp, options, log)?,
-                (LinearSolver::BalancedLdl, _) | (LinearSolver::Auto, false) => {
-                    solve_native::<BalancedLdl>(&nlp, options, log)?
-                }
-                (LinearSolver::LuSolve, _) | (LinearSolver::Auto, true) => {
-                    solve_native::<LuSolve>(&nlp, options, log)?
-                }
-                (LinearSolver::PivotingFallback, _) => {
-                    solve_native::<PivotingFallback>(&nlp, options, log)?
-                }
-                (LinearSolver::BlockLdl, _) => solve_native::<AutoKkt>(&nlp, options, log)?,
+            }),
+        };
+        Ok(Self {
+            task: task.clone(),
+            solver_name: backend.name(),
+            nlp,
+            reference,
+            scale,
+            engine,
+        })
+    }
+
+    /// The task.
+    pub fn task(&self) -> &Task {
+        &self.task
+    }
+
+    /// Solves the task from `guess` (`None`: the reference guess); `log` receives the
+    /// native solver's iteration records. The outcome's `solve_seconds` is the time of this
+    /// solve alone (the transcription and the solver's construction are not in it).
+    ///
+    /// # Errors
+    /// [`SolveError::Guess`] if the guess's sizes are not the task's; the solvers' errors
+    /// for a problem they reject.
+    pub fn solve(
+        &mut self,
+        guess: Option<&InitialGuess>,
+        log: Option<&mut dyn FnMut(&crate::solver::ipm::IterationRecord)>,
+    ) -> Result<SolveOutcome, SolveError> {
+        self.solve_since(std::time::Instant::now(), guess, log)
+    }
+
+    /// [`solve`](Self::solve) with `solve_seconds` measured from `start`.
+    fn solve_since(
+        &mut self,
+        start: std::time::Instant,
+        guess: Option<&InitialGuess>,
+        log: Option<&mut dyn FnMut(&crate::solver::ipm::IterationRecord)>,
+    ) -> Result<SolveOutcome, SolveError> {
+        let (task, scale) = (&self.task, self.scale);
+        match guess {
+            Some(g) => {
+                g.check(task)?;
+                self.nlp.set_initial_trajectory(&g.x, &g.u, &g.lambda);
+            }
+            None => {
+                // Its own initial point: always the right length.
+                self.nlp.set_initial_point(&self.reference);
             }
         }
-        #[cfg(feature = "ipopt")]
-        Backend::Ipopt(options) => {
-            let _ = log;
-            let options = crate::solver::ipopt::IpoptOptions {
-                dual_inf_tol: options.dual_inf_tol * scale,
-                compl_inf_tol: options.compl_inf_tol * scale,
-                ..options.clone()
-            };
-            crate::solver::ipopt::solve_ipopt(&nlp, &options)?
-        }
-    };
-    let solve_seconds = start.elapsed().as_secs_f64();
-    let traj = nlp.unpack(&result.x);
-    let res = residuals::evaluate(task, &traj);
-    let record = SolverRecord {
-        name: backend.name().into(),
-        status: result.status.into(),
-        iterations: Some(result.iterations),
-        solve_seconds: Some(solve_seconds),
-        cost: Some(trajectory_cost(task, &traj.x, &traj.u)),
-        max_constraint_violation: Some(res.max()),
-        dual_infeasibility: Some(result.dual_infeasibility / scale),
-    };
-    let file = solution_file(task, &traj, record);
-    Ok(SolveOutcome {
-        result,
-        file,
-        residuals: res,
-        solve_seconds,
-    })
+        let nlp = &self.nlp;
+        let result = match &mut self.engine {
+            Engine::Native(native) => native.solve(nlp, log)?,
+            #[cfg(feature = "ipopt")]
+            Engine::Ipopt(options) => {
+                let _ = log;
+                crate::solver::ipopt::solve_ipopt(nlp, options)?
+            }
+        };
+        let solve_seconds = start.elapsed().as_secs_f64();
+        let traj = nlp.unpack(&result.x);
+        let res = residuals::evaluate(task, &traj);
+        let record = SolverRecord {
+            name: self.solver_name.into(),
+            status: result.status.into(),
+            iterations: Some(result.iterations),
+            solve_seconds: Some(solve_seconds),
+            cost: Some(trajectory_cost(task, &traj.x, &traj.u)),
+            max_constraint_violation: Some(res.max()),
+            dual_infeasibility: Some(result.dual_infeasibility / scale),
+        };
+        let file = solution_file(task, &traj, record);
+        Ok(SolveOutcome {
+            result,
+            file,
+            residuals: res,
+            solve_seconds,
+        })
+    }
 }

@@ -244,6 +244,17 @@ impl HopperNlp {
         }
     }
 
+    /// Replaces the whole initial decision vector by `w` (one value per NLP variable, in
+    /// the layout's order; what [`Nlp::initial_point`] gave before, to restore it). A
+    /// vector of another length leaves the initial point as it is and returns `false`.
+    pub fn set_initial_point(&mut self, w: &[f64]) -> bool {
+        if w.len() != self.initial.len() {
+            return false;
+        }
+        self.initial.copy_from_slice(w);
+        true
+    }
+
     /// Splits a decision vector into states (N), controls (N−1), contact forces (N−1) and,
     /// under Hermite–Simpson, collocation states and velocity corrections (N−1 each).
     pub fn unpack(&self, w: &[f64]) -> Trajectory {

@@ -46,7 +46,8 @@
 //!        {"solver": "native-ipm", "status": "converged", "iterations": 9,
 //!         "cost": 5537.699388, "repeatable": true, "runs": 20, "median_seconds": 0.0087,
 //!         "min_seconds": 0.0085, "max_seconds": 0.0110, "seconds_per_iteration": 0.00097,
-//!         "steady_seconds_per_iteration": 0.00081, "factorizations": 11}
+//!         "steady_seconds_per_iteration": 0.00081, "factorizations": 11,
+//!         "resolve_median_seconds": 0.0061}
 //!      ],
 //!      "native_over_ipopt": {"time": 0.26, "time_per_iteration": 0.21}}
 //!   ],
@@ -68,6 +69,7 @@
 //! solvers ran; `scaling` is `null` if the study was skipped; `seconds_per_iteration`,
 //! `steady_seconds_per_iteration` (from the end of the first iteration to the last, native
 //! only), `factorizations` (KKT factorizations of the first solve, native only),
+//! `resolve_median_seconds` (the same solves by one solver built once, native only),
 //! `peak_heap_bytes` and `peak_rss_delta_bytes` are `null` where they do not exist or could
 //! not be measured. For IPOPT, `peak_heap_bytes` counts only the Rust side (the NLP, its
 //! patterns, the callbacks); `peak_rss_delta_bytes` includes IPOPT's and MUMPS's C
@@ -86,7 +88,7 @@ pub use records::{
 };
 pub use table::{scaling_table, task_table};
 
-use crate::app::pipeline::{Backend, solve_task};
+use crate::app::pipeline::{Backend, TaskSolver, solve_task};
 use crate::ocp::tasks::stretched_vertical_hop;
 use crate::ocp::{HopperNlp, Task};
 use crate::solver::Nlp;
@@ -121,6 +123,7 @@ pub fn run(
                     config.repeat,
                     false,
                     None,
+                    true,
                 )?
                 .0,
             );
@@ -182,7 +185,7 @@ fn run_scaling(
                 solver.name()
             ));
             let backend = solver.backend(config.max_iter, config.linear_solver);
-            let (timing, memory) = measure(&task, backend, scaling.repeat, true, heap)?;
+            let (timing, memory) = measure(&task, backend, scaling.repeat, true, heap, false)?;
             let (peak_heap_bytes, peak_rss_delta_bytes) = memory.unwrap_or((None, None));
             solvers.push(ScalingRun {
                 timing,
@@ -211,13 +214,16 @@ fn run_scaling(
 type Memory = (Option<u64>, Option<u64>);
 
 /// Solves `task` `repeat` times with `backend`. With `watch_memory`, the first solve is also
-/// watched by a [`MemoryWindow`] (the resident set, and the heap if a probe is given).
+/// watched by a [`MemoryWindow`] (the resident set, and the heap if a probe is given). With
+/// `resolves` (native backend only), `repeat` more solves by one solver built once give the
+/// re-solve time.
 fn measure(
     task: &Task,
     backend: Backend,
     repeat: usize,
     watch_memory: bool,
     heap: Option<&dyn HeapProbe>,
+    resolves: bool,
 ) -> Result<(SolverTiming, Option<Memory>), BenchError> {
     let mut seconds = Vec::with_capacity(repeat);
     let mut first = None;
@@ -268,6 +274,25 @@ fn measure(
         field: "repeat",
         reason: "must be at least 1".to_string(),
     })?;
+    // The same solves by one solver built once (native only: IPOPT builds its problem on
+    // every solve): the re-solve time, without transcription, analysis and allocation.
+    let mut resolve_median_seconds = None;
+    if resolves && matches!(backend, Backend::Native(..)) {
+        let wrap = |source| BenchError::Solve {
+            task: task.name.clone(),
+            solver: backend.name(),
+            source,
+        };
+        let mut solver = TaskSolver::new(task, &backend).map_err(wrap)?;
+        let mut resolves = Vec::with_capacity(repeat);
+        for _ in 0..repeat {
+            let outcome = solver.solve(None, None).map_err(wrap)?;
+            let summary = (outcome.result.status, outcome.result.iterations);
+            repeatable &= summary == (status, iterations);
+            resolves.push(outcome.solve_seconds);
+        }
+        resolve_median_seconds = (!resolves.is_empty()).then(|| median(&mut resolves));
+    }
     let min_seconds = seconds.iter().copied().fold(f64::INFINITY, f64::min);
     let max_seconds = seconds.iter().copied().fold(0.0, f64::max);
     let median_seconds = median(&mut seconds);
@@ -285,6 +310,7 @@ fn measure(
             seconds_per_iteration: (iterations > 0).then(|| median_seconds / iterations as f64),
             steady_seconds_per_iteration: (!steady.is_empty()).then(|| median(&mut steady)),
             factorizations,
+            resolve_median_seconds,
         },
         watched,
     ))

@@ -42,6 +42,12 @@ pub struct SolverTiming {
     /// (native solver only).
     #[serde(default)]
     pub factorizations: Option<usize>,
+    /// Median wall time of a re-solve, s: the same solve by one
+    /// [`TaskSolver`](crate::app::pipeline::TaskSolver) built once (the task transcribed,
+    /// the KKT structure analysed and the memory allocated before the first timed solve),
+    /// what a multi-start or a warm-started re-solve pays per solve. Native solver only.
+    #[serde(default)]
+    pub resolve_median_seconds: Option<f64>,
 }
 
 /// Native over IPOPT, from solves of the same run (below 1: the native solver is faster).

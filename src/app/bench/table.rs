@@ -22,6 +22,12 @@ fn steady_ms(timing: &SolverTiming) -> String {
         .map_or_else(|| "-".to_string(), ms)
 }
 
+fn resolve_ms(timing: &SolverTiming) -> String {
+    timing
+        .resolve_median_seconds
+        .map_or_else(|| "-".to_string(), ms)
+}
+
 fn factorizations(timing: &SolverTiming) -> String {
     timing
         .factorizations
@@ -81,32 +87,44 @@ fn options_suffix(task: &TaskBench) -> String {
 }
 
 /// The timing table: per task and solver the status, iterations, KKT factorizations, median
-/// solve time, time per iteration (whole solve / iterations, and the steady state without
-/// set-up and first iteration) and cost, and the native/IPOPT ratios.
+/// solve time, median re-solve time (one solver built once, native only), time per
+/// iteration (whole solve / iterations, and the steady state without set-up and first
+/// iteration) and cost, and the native/IPOPT ratios.
 pub fn task_table(report: &BenchReport) -> String {
     let mut out = String::new();
     let _ = writeln!(
         out,
-        "Solve time: median of {} solves per task and solver, from the built task to the final iterate",
+        "Solve time: median of {} solves per task and solver, from the built task to the final iterate; \
+         re-solve: as many solves by one solver built once (transcription, KKT analysis and memory before the first)",
         report.repeat
     );
     let _ = writeln!(
         out,
-        "{:<22} {:<13} {:<17} {:>5} {:>5} {:>11} {:>9} {:>9} {:>15}",
-        "task", "solver", "status", "iter", "fac", "median ms", "ms/iter", "steady ms", "cost"
+        "{:<22} {:<13} {:<17} {:>5} {:>5} {:>11} {:>11} {:>9} {:>9} {:>15}",
+        "task",
+        "solver",
+        "status",
+        "iter",
+        "fac",
+        "median ms",
+        "re-solve ms",
+        "ms/iter",
+        "steady ms",
+        "cost"
     );
     for task in &report.tasks {
         let name = format!("{}{}", task.task, options_suffix(task));
         for (i, timing) in task.solvers.iter().enumerate() {
             let _ = writeln!(
                 out,
-                "{:<22} {:<13} {:<17} {:>5} {:>5} {:>11} {:>9} {:>9} {:>15.6}",
+                "{:<22} {:<13} {:<17} {:>5} {:>5} {:>11} {:>11} {:>9} {:>9} {:>15.6}",
                 if i == 0 { name.as_str() } else { "" },
                 timing.solver,
                 timing.status,
                 iterations(timing),
                 factorizations(timing),
                 ms(timing.median_seconds),
+                resolve_ms(timing),
                 ms_per_iteration(timing),
                 steady_ms(timing),
                 timing.cost
@@ -116,8 +134,8 @@ pub fn task_table(report: &BenchReport) -> String {
             let (time, per_iteration) = ratio_cells(ratio);
             let _ = writeln!(
                 out,
-                "{:<22} {:<13} {:<17} {:>5} {:>5} {:>11} {:>9}",
-                "", "native/ipopt", "", "", "", time, per_iteration
+                "{:<22} {:<13} {:<17} {:>5} {:>5} {:>11} {:>11} {:>9}",
+                "", "native/ipopt", "", "", "", time, "", per_iteration
             );
         }
     }
