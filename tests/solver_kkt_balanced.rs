@@ -7,7 +7,7 @@
 mod hopper_kkt;
 
 use hopper::ocp::Scheme;
-use hopper::solver::ipm::kkt::{BalancedLdl, KktSolver, LuSolve, PivotingFallback};
+use hopper::solver::ipm::kkt::{BalancedLdl, KktSolver, LuSolve, PivotingFallback, SparseLdl};
 use hopper_kkt::{Kkt, kkt_at_initial_point, task_names, task_nlp};
 
 /// A right-hand side with entries of both signs and of the size of a residual.
@@ -111,4 +111,55 @@ fn a_refinement_shift_set_before_the_lazy_factorization_holds() {
         solve(true, &vec![0.0; shift.len()]),
         "the shift matters"
     );
+}
+
+#[test]
+fn the_one_pass_factorization_refines_to_a_hundredth_of_the_static_regularization() {
+    // The one-pass `SparseLdl` stops refining at a relative residual of 10⁻² δ_d (10⁻¹² at
+    // the default δ_d), not at the floor of double precision: fewer steps to a direction
+    // that agrees with the floor's to the matrix's conditioning; with δ_d scaled down (the
+    // fine grids) the target falls with it, to the floor.
+    let nlp = task_nlp("back-flip", Scheme::ImplicitEuler);
+    let kkt = kkt_at_initial_point(&nlp, 0.0, 1e-8);
+    let b = rhs(kkt.pattern.dim());
+    let solve = |delta_d: Option<f64>, tolerance: Option<f64>| {
+        let mut ldl = SparseLdl::new(&kkt.pattern).expect("analysis");
+        if let Some(d) = delta_d {
+            ldl.set_dual_regularization(d);
+        }
+        ldl.set_refinement_tolerance(tolerance);
+        let inertia = ldl.factor(&kkt.values).expect("length");
+        assert_eq!(inertia.zero, 0);
+        let mut x = b.clone();
+        let ratio = ldl.solve(&mut x).expect("factored");
+        (x, ratio, ldl.refinement_steps())
+    };
+    let (x_rule, ratio_rule, steps_rule) = solve(None, None);
+    let (x_floor, ratio_floor, steps_floor) = solve(None, Some(0.0));
+    assert!(ratio_rule <= 1e-12, "ratio {ratio_rule:e}");
+    assert!(
+        ratio_floor <= ratio_rule,
+        "{ratio_floor:e} against {ratio_rule:e}"
+    );
+    assert!(
+        steps_rule < steps_floor,
+        "{steps_rule} refinement steps by the rule, {steps_floor} to the floor"
+    );
+    // Measured: a relative residual of 2.2·10⁻¹³ after one step against 4.9·10⁻¹⁶ after two,
+    // and directions 4.9·10⁻⁶ apart: this matrix (δ_w = 0 at the initial point) amplifies
+    // the residual by about 10⁷, as an inexact Newton step may.
+    let error = relative_error(&x_rule, &x_floor);
+    assert!(
+        error <= 1e-4,
+        "the rule's direction is {error:e} from the floor's"
+    );
+    // The target follows δ_d: at δ_d = 10⁻⁸ it is 10⁻¹⁰, and refinement stops there (measured:
+    // 4.9·10⁻¹¹ after 3 steps, where the floor takes 10) rather than at a fixed 10⁻¹².
+    let (_, ratio_large, steps_large) = solve(Some(1e-8), None);
+    let (_, _, steps_large_floor) = solve(Some(1e-8), Some(0.0));
+    assert!(
+        ratio_large <= 1e-10 && ratio_large > 1e-12,
+        "δ_d = 1e-8: ratio {ratio_large:e}"
+    );
+    assert!(steps_large < steps_large_floor);
 }

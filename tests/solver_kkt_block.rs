@@ -454,6 +454,12 @@ fn every_builtin_task_is_block_tridiagonal_and_block_ldl_agrees_with_sparse_ldl(
                     block.max_border_dim()
                 );
                 let mut sparse = SparseLdl::new(p).expect("analysis");
+                // Both refined to the floor of double precision, so that the directions
+                // compared are the matrix's own to within its conditioning (by default
+                // both stop at a relative residual of 10⁻¹², which on these matrices
+                // leaves them up to 4·10⁻⁸ apart).
+                block.set_refinement_tolerance(Some(0.0));
+                sparse.set_refinement_tolerance(Some(0.0));
                 let ib = block.factor(&kkt.values).expect("length");
                 let is = sparse.factor(&kkt.values).expect("length");
                 assert_eq!(ib, is, "{case}, δ_w = {delta_w}");
@@ -496,6 +502,9 @@ fn block_ldl_pivots_where_a_fixed_order_meets_a_zero_pivot() {
     let kkt = kkt_at_initial_point(&nlp, 0.0, 1e-8);
     let mut block = BlockLdl::new(&kkt.pattern).expect("stage structure");
     let mut faer = FaerLdlt::new(&kkt.pattern).expect("analysis");
+    // Refined to the floor of double precision (see above).
+    block.set_refinement_tolerance(Some(0.0));
+    faer.set_refinement_tolerance(Some(0.0));
     let ib = block.factor(&kkt.values).expect("length");
     let iff = faer.factor(&kkt.values).expect("length");
     assert_eq!(ib.zero, 0);

@@ -62,7 +62,10 @@ use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::sparse::SymbolicSparseColMatRef;
 use faer::sparse::linalg::amd;
 
-use super::refine::{Equilibrated, count_pivot, set_dual_entries, static_regularization};
+use super::refine::{
+    Equilibrated, Equilibration, count_pivot, regularized_refinement_tolerance, set_dual_entries,
+    static_regularization,
+};
 use super::{Inertia, KktError, KktPattern, KktSolver};
 
 /// Bunch–Kaufman's pivot threshold (1 + √17)/8, which minimizes the bound on element growth.
@@ -162,6 +165,16 @@ pub struct BlockLdl {
 }
 
 impl BlockLdl {
+    /// Fixes the relative residual `‖rhs − K v‖∞ / (‖rhs‖∞ + max|K| ‖v‖∞)` at which iterative
+    /// refinement stops, in place of the default rule (10⁻² δ_d, the static dual
+    /// regularization: 10⁻¹² by default); `Some(0.0)` refines until the residual
+    /// stops falling by a tenth per step, `None` returns to the rule. For solves that must
+    /// be accurate to the floor of double precision on ill-conditioned matrices (a
+    /// normwise residual of 10⁻¹² can leave an error of 10⁻⁸ relative and more there).
+    pub fn set_refinement_tolerance(&mut self, tolerance: Option<f64>) {
+        self.eq.fix_refinement_tolerance(tolerance);
+    }
+
     /// Number of stages (one more than the largest stage index of the pattern).
     pub fn num_stages(&self) -> usize {
         self.f.stages.len()
@@ -691,7 +704,7 @@ impl KktSolver for BlockLdl {
             },
             values: vec![0.0; pattern.nnz()],
             row_max: vec![0.0; dim],
-            eq: Equilibrated::new(dim),
+            eq: Equilibrated::regularized(dim, Equilibration::OnePass),
             max_abs: 0.0,
             factored: false,
         })
@@ -726,6 +739,8 @@ impl KktSolver for BlockLdl {
             self.f.init_perm.iter().map(|&i| dual[i]),
             delta,
         );
+        self.eq
+            .set_refinement_tolerance(regularized_refinement_tolerance(delta));
     }
 
     fn set_refinement_shift(&mut self, shift: &[f64]) -> Result<(), KktError> {

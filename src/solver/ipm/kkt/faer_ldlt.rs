@@ -21,7 +21,8 @@ use faer::sparse::{SparseColMatRef, SymbolicSparseColMat};
 use faer::{Conj, MatMut, Par, Side};
 
 use super::refine::{
-    Refinement, STATIC_DUAL_REGULARIZATION, count_pivot, row_max, static_regularization,
+    Refinement, STATIC_DUAL_REGULARIZATION, count_pivot, regularized_refinement_tolerance, row_max,
+    static_regularization,
 };
 use super::{Inertia, KktError, KktPattern, KktSolver};
 
@@ -87,6 +88,15 @@ impl std::fmt::Debug for FaerLdlt {
 }
 
 impl FaerLdlt {
+    /// Fixes the relative residual `‖rhs − K v‖∞ / (‖rhs‖∞ + max|K| ‖v‖∞)` at which iterative
+    /// refinement stops, in place of the default rule (10⁻² δ_d, the static dual
+    /// regularization: 10⁻¹² by default); `Some(0.0)` refines until the residual
+    /// stops falling by a tenth per step, `None` returns to the rule. For solves that must
+    /// be accurate to the floor of double precision on ill-conditioned matrices.
+    pub fn set_refinement_tolerance(&mut self, tolerance: Option<f64>) {
+        self.refinement.fix_tolerance(tolerance);
+    }
+
     /// Number of stored values of the factor L (a measure of fill-in).
     pub fn factor_len(&self) -> usize {
         self.l_values.len()
@@ -184,7 +194,7 @@ impl FaerLdlt {
             l_values: vec![0.0; l_len],
             mem,
             diag: vec![0.0; dim],
-            refinement: Refinement::new(dim),
+            refinement: Refinement::regularized(dim),
             max_abs: 0.0,
             row_max: vec![0.0; dim],
             factored: false,
@@ -256,6 +266,8 @@ impl KktSolver for FaerLdlt {
 
     fn set_dual_regularization(&mut self, delta: f64) {
         self.dual_regularization = delta;
+        self.refinement
+            .set_tolerance(regularized_refinement_tolerance(delta));
     }
 
     fn solve(&mut self, rhs: &mut [f64]) -> Result<f64, KktError> {

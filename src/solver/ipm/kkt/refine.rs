@@ -17,8 +17,29 @@ pub(crate) const STATIC_PRIMAL_REGULARIZATION: f64 = 1e-9;
 const ZERO_PIVOT_RELATIVE: f64 = 1e-14;
 /// Maximum number of iterative-refinement steps per solve.
 const MAX_REFINEMENT_STEPS: usize = 10;
-/// Refinement stops once the relative residual is below this.
+/// Refinement stops once the relative residual is below this (the default: a target out
+/// of reach in double precision, so that refinement runs until its residual stops falling).
 const REFINEMENT_TOLERANCE: f64 = 1e-15;
+/// Refinement of a factorization with the static dual regularization δ_d stops once the
+/// relative residual is below this times δ_d (and never below [`REFINEMENT_TOLERANCE`]).
+///
+/// The first substitution through such a factor leaves a relative residual of about δ_d
+/// (10⁻¹⁰ by default), and every refinement step divides it by a few hundred on the
+/// hopper's matrices: refining to 1% of δ_d instead of to the floor of double precision
+/// saves a step or two per solve (the paper tasks' instructions fall by 11–18%, their
+/// iterations and minima unchanged; README, *Performance*). Tied to δ_d rather than
+/// fixed: where δ_d is scaled down (the fine grids, see `HopperNlp::cost_scale`) the
+/// target falls with it, and a fixed 10⁻¹² sent the 4,800-knot hop to a costlier
+/// minimum. Unregularized factorizations (`LuSolve`'s LU) and the balanced `SparseLdl`,
+/// whose purpose is accurate directions of ill-conditioned matrices, keep
+/// [`REFINEMENT_TOLERANCE`].
+const REFINEMENT_BELOW_REGULARIZATION: f64 = 1e-2;
+
+/// The refinement tolerance of a factorization whose dual rows carry the static
+/// regularization `delta_d` (see [`REFINEMENT_BELOW_REGULARIZATION`]).
+pub(crate) fn regularized_refinement_tolerance(delta_d: f64) -> f64 {
+    (REFINEMENT_BELOW_REGULARIZATION * delta_d).max(REFINEMENT_TOLERANCE)
+}
 
 /// The static regularization of a row with the default δ_d (`+δ_p` primal, `−δ_d` dual).
 pub(crate) fn static_regularization(dual: bool) -> f64 {
@@ -106,6 +127,11 @@ pub(crate) struct Refinement {
     shifted: bool,
     /// Refinement steps of the last solve.
     steps: usize,
+    /// Refinement stops once the relative residual is below this (the solver's rule, see
+    /// [`regularized_refinement_tolerance`]) ...
+    tolerance: f64,
+    /// ... or below this where it is set (a caller's choice that the rule does not move).
+    fixed_tolerance: Option<f64>,
 }
 
 impl Refinement {
@@ -117,7 +143,30 @@ impl Refinement {
             shift: vec![0.0; dim],
             shifted: false,
             steps: 0,
+            tolerance: REFINEMENT_TOLERANCE,
+            fixed_tolerance: None,
         }
+    }
+
+    /// The same for a factorization with the default static regularization (its tolerance
+    /// [`regularized_refinement_tolerance`] of [`STATIC_DUAL_REGULARIZATION`]).
+    pub fn regularized(dim: usize) -> Self {
+        let mut refinement = Self::new(dim);
+        refinement.set_tolerance(regularized_refinement_tolerance(STATIC_DUAL_REGULARIZATION));
+        refinement
+    }
+
+    /// Sets the relative residual below which refinement stops by the solver's rule (never
+    /// below [`REFINEMENT_TOLERANCE`]); a [fixed](Self::fix_tolerance) one takes precedence.
+    pub fn set_tolerance(&mut self, tolerance: f64) {
+        self.tolerance = tolerance.max(REFINEMENT_TOLERANCE);
+    }
+
+    /// Fixes the relative residual below which refinement stops (never below
+    /// [`REFINEMENT_TOLERANCE`]: `Some(0.0)` refines until the residual stops falling), or
+    /// with `None` returns to the solver's rule.
+    pub fn fix_tolerance(&mut self, tolerance: Option<f64>) {
+        self.fixed_tolerance = tolerance.map(|t| t.max(REFINEMENT_TOLERANCE));
     }
 
     /// Refinement steps (substitutions after the first) of the last solve.
@@ -149,7 +198,7 @@ impl Refinement {
 
     /// Solves `K v = rhs` in place: one `backsolve` with the (regularized) factorization,
     /// then refinement steps against `K` (given by `pattern` and `values`) while the
-    /// relative residual decreases. Returns the final relative residual
+    /// relative residual is above the tolerance and falls by more than a tenth per step. Returns the final relative residual
     /// `‖rhs − K v‖∞ / (‖rhs‖∞ + max_abs ‖v‖∞)`.
     pub fn solve(
         &mut self,
@@ -164,6 +213,7 @@ impl Refinement {
         self.solution.copy_from_slice(rhs);
         backsolve(&mut self.solution);
         self.steps = 0;
+        let tolerance = self.fixed_tolerance.unwrap_or(self.tolerance);
         let mut ratio = f64::INFINITY;
         for _ in 0..=MAX_REFINEMENT_STEPS {
             pattern.mul_vec(values, &self.solution, &mut self.residual);
@@ -190,7 +240,7 @@ impl Refinement {
                 ratio = new_ratio;
                 break;
             }
-            if new_ratio <= REFINEMENT_TOLERANCE || new_ratio >= 0.9 * ratio {
+            if new_ratio <= tolerance || new_ratio >= 0.9 * ratio {
                 ratio = ratio.min(new_ratio);
                 break;
             }
@@ -247,10 +297,21 @@ impl Equilibrated {
         }
     }
 
-    /// The same with the equilibration `mode`.
+    /// The same with the equilibration `mode` (refined to the floor of double precision).
     pub fn with_mode(dim: usize, mode: Equilibration) -> Self {
         Self {
             mode,
+            ..Self::new(dim)
+        }
+    }
+
+    /// The same for a factorization with the default static regularization (refined to
+    /// [`regularized_refinement_tolerance`] of [`STATIC_DUAL_REGULARIZATION`]; the
+    /// solvers' `set_dual_regularization` moves it with δ_d).
+    pub fn regularized(dim: usize, mode: Equilibration) -> Self {
+        Self {
+            mode,
+            refinement: Refinement::regularized(dim),
             ..Self::new(dim)
         }
     }
@@ -330,6 +391,17 @@ impl Equilibrated {
         })
     }
 
+    /// Sets the relative residual below which refinement stops (see
+    /// [`regularized_refinement_tolerance`]).
+    pub fn set_refinement_tolerance(&mut self, tolerance: f64) {
+        self.refinement.set_tolerance(tolerance);
+    }
+
+    /// See [`Refinement::fix_tolerance`].
+    pub fn fix_refinement_tolerance(&mut self, tolerance: Option<f64>) {
+        self.refinement.fix_tolerance(tolerance);
+    }
+
     /// Refinement steps of the last [`solve`](Self::solve).
     pub fn refinement_steps(&self) -> usize {
         self.refinement.steps()
@@ -384,5 +456,21 @@ impl Equilibrated {
             *r *= s;
         }
         Ok(ratio)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_refinement_target_is_a_hundredth_of_the_regularization_above_the_floor() {
+        assert_eq!(regularized_refinement_tolerance(1e-10), 1e-12);
+        assert_eq!(regularized_refinement_tolerance(1e-8), 1e-10);
+        assert_eq!(
+            regularized_refinement_tolerance(1e-14),
+            REFINEMENT_TOLERANCE
+        );
+        assert_eq!(regularized_refinement_tolerance(0.0), REFINEMENT_TOLERANCE);
     }
 }

@@ -17,7 +17,8 @@ use faer::sparse::SymbolicSparseColMatRef;
 use faer::sparse::linalg::amd;
 
 use super::refine::{
-    Equilibrated, Equilibration, count_pivot, set_dual_entries, static_regularization,
+    Equilibrated, Equilibration, count_pivot, regularized_refinement_tolerance, set_dual_entries,
+    static_regularization,
 };
 use super::{Inertia, KktError, KktPattern, KktSolver};
 use std::sync::Arc;
@@ -156,12 +157,30 @@ impl SparseLdl {
             x: vec![0.0; n],
             values: vec![0.0; nnz],
             row_max: vec![0.0; n],
-            eq: Equilibrated::with_mode(n, mode),
+            // The balanced variant (static pivots) is there for accurate directions of
+            // ill-conditioned matrices: it refines to the floor of double precision
+            // (with 10⁻² δ_d, the back flip's direction at δ_w = 10⁴ is 2.8·10⁻⁴ away from
+            // the pivoted LU's instead of 1.3·10⁻⁷; tests/solver_kkt_balanced.rs).
+            eq: if static_pivots {
+                Equilibrated::with_mode(n, mode)
+            } else {
+                Equilibrated::regularized(n, mode)
+            },
             max_abs: 0.0,
             factored: false,
             static_pivots,
             replaced: 0,
         }
+    }
+
+    /// Fixes the relative residual `‖rhs − K v‖∞ / (‖rhs‖∞ + max|K| ‖v‖∞)` at which iterative
+    /// refinement stops, in place of the default rule (10⁻² δ_d, the static dual
+    /// regularization: 10⁻¹² by default; the balanced variant refines to the floor); `Some(0.0)` refines until the residual
+    /// stops falling by a tenth per step, `None` returns to the rule. For solves that must
+    /// be accurate to the floor of double precision on ill-conditioned matrices (a
+    /// normwise residual of 10⁻¹² can leave an error of 10⁻⁸ relative and more there).
+    pub fn set_refinement_tolerance(&mut self, tolerance: Option<f64>) {
+        self.eq.fix_refinement_tolerance(tolerance);
     }
 
     /// The pattern this solver was analysed for.
@@ -458,6 +477,10 @@ impl KktSolver for SparseLdl {
     fn set_dual_regularization(&mut self, delta: f64) {
         let dual = self.sym.pattern.dual_rows();
         set_dual_entries(&mut self.reg, self.sym.fwd.iter().map(|&i| dual[i]), delta);
+        if !self.static_pivots {
+            self.eq
+                .set_refinement_tolerance(regularized_refinement_tolerance(delta));
+        }
     }
 
     fn set_refinement_shift(&mut self, shift: &[f64]) -> Result<(), KktError> {
