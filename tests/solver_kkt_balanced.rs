@@ -163,3 +163,56 @@ fn the_one_pass_factorization_refines_to_a_hundredth_of_the_static_regularizatio
     );
     assert!(steps_large < steps_large_floor);
 }
+
+#[test]
+fn with_a_hessian_perturbation_of_1e_4_and_more_a_wrong_balanced_inertia_is_the_verdict() {
+    // With δ_w ≥ 10⁻⁴ the balanced factorization comes first; where its inertia is not the
+    // wanted one it is the answer (no one-pass factorization), where it is, the one-pass
+    // inertia decides. Either way the inertia is PivotingFallback's on these matrices.
+    let nlp = task_nlp("back-flip", Scheme::ImplicitEuler);
+    let wanted = |kkt: &Kkt| hopper::solver::ipm::kkt::Inertia {
+        positive: kkt.n,
+        negative: kkt.m,
+        zero: 0,
+    };
+    for delta_w in [1e-3, 1e2] {
+        // The reference matrix: the wanted inertia, confirmed by the one-pass factorization.
+        let kkt = kkt_at_initial_point(&nlp, delta_w, 0.0);
+        let (balanced, _, _) = solve_both(&kkt, delta_w);
+        assert_eq!(balanced.balanced_verdicts(), 0, "δ_w = {delta_w}");
+        // A primal diagonal entry made strongly negative (the first, by row, that gives the
+        // matrix a negative eigenvalue too many: a variable the constraints leave free),
+        // which the balanced factorization then reports alone.
+        let mut fallback = PivotingFallback::new(&kkt.pattern).expect("analysis");
+        let wrong = (0..kkt.n)
+            .step_by(7)
+            .map(|j| {
+                let mut values = kkt.values.clone();
+                values[kkt.pattern.diag_slots()[j]] -= 1e6;
+                values
+            })
+            .find(|values| fallback.factor(values).expect("length") != wanted(&kkt))
+            .expect("a free variable");
+        let ip = fallback.factor(&wrong).expect("length");
+        let mut ldl = BalancedLdl::new(&kkt.pattern).expect("analysis");
+        ldl.set_hessian_perturbation(delta_w);
+        let ib = ldl.factor(&wrong).expect("length");
+        assert_eq!(ib, ip, "δ_w = {delta_w}");
+        assert_eq!(ldl.balanced_verdicts(), 1, "δ_w = {delta_w}");
+    }
+    // Below 10⁻⁴ the one-pass factorization gives every inertia.
+    let kkt = kkt_at_initial_point(&nlp, 1e-5, 0.0);
+    let mut fallback = PivotingFallback::new(&kkt.pattern).expect("analysis");
+    let mut ldl = BalancedLdl::new(&kkt.pattern).expect("analysis");
+    ldl.set_hessian_perturbation(1e-5);
+    let mut wrong_seen = false;
+    for j in (0..kkt.n).step_by(7) {
+        let mut values = kkt.values.clone();
+        values[kkt.pattern.diag_slots()[j]] -= 1e6;
+        let ib = ldl.factor(&values).expect("length");
+        assert_eq!(ib, fallback.factor(&values).expect("length"));
+        wrong_seen |= ib != wanted(&kkt);
+    }
+    assert!(wrong_seen);
+    assert_eq!(ldl.balanced_verdicts(), 0);
+}

@@ -31,13 +31,30 @@
 //!   (not for the inertia correction's attempts that fail), with static pivots: a pivot
 //!   that counts as zero is replaced by its row's static regularization, which refinement
 //!   removes. Where the balanced factorization breaks down anyway (a non-finite pivot),
-//!   the inertia's factorization solves.
+//!   the inertia's factorization solves;
+//! - with δ_w ≥ 10⁻⁴ the balanced factorization comes first: with the curvature test every
+//!   such matrix is solved (for its direction, or for the test where its inertia is wrong),
+//!   so it would be made anyway. Where its inertia is not the one the inertia correction
+//!   wants (and it replaced no pivot), that is the verdict, and the one-pass factorization
+//!   is not made; where it is the wanted one, the one-pass inertia decides as before. On
+//!   these matrices the two inertias differ only the other way: trusting the balanced one
+//!   where it is the wanted one costs the pure-dynamics task 4 of its 500 perturbed starts,
+//!   while taking its "wrong" keeps every path (all nine tasks to the bit, and the 2,500
+//!   perturbed paper starts' outcomes and iterations) and saves the back flip 4 of its 33
+//!   factorizations (measured 2026-12-25). Below 10⁻⁴ the perturbation does not dominate the static
+//!   regularization, and the balanced inertia can be wrong where the one-pass one is not
+//!   (with the rule at every δ_w > 0 the 4,800-knot hop takes 24 iterations instead of 21).
 //!
 //! Memory: both `SparseLdl` factorizations (one symbolic analysis, two numeric factors) and
 //! a copy of the matrix's values are allocated in [`KktSolver::new`]; the fallback's `BlockLdl` at the first breakdown (or at
 //! [`KktSolver::prepare_fallback`]).
 
 use super::{Inertia, KktError, KktPattern, KktSolver, PivotingFallback, SparseLdl};
+
+/// The smallest δ_w at which the balanced factorization is made first and its verdict of a
+/// wrong inertia taken (IPOPT's first trial value of δ_w; see the
+/// [module documentation](self)).
+const BALANCED_FIRST_MIN_DELTA_W: f64 = 1e-4;
 
 /// The state of the balanced factorization of the last factored matrix.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -63,6 +80,9 @@ pub struct BalancedLdl {
     /// δ_w of the next factorization ([`KktSolver::set_hessian_perturbation`]).
     delta_w: f64,
     state: Balanced,
+    /// The inertia the inertia correction wants: a positive eigenvalue per primal row, a
+    /// negative one per dual row.
+    wanted: Inertia,
     /// The refinement shift of the current matrix, re-applied after the lazy factorization.
     shift: Vec<f64>,
     shifted: bool,
@@ -70,6 +90,8 @@ pub struct BalancedLdl {
     /// broke down.
     balanced_solves: usize,
     balanced_failures: usize,
+    /// Factorizations whose wrong inertia came from the balanced factorization alone.
+    balanced_verdicts: usize,
 }
 
 impl BalancedLdl {
@@ -82,6 +104,12 @@ impl BalancedLdl {
     /// inertia's factorization).
     pub fn balanced_failures(&self) -> usize {
         self.balanced_failures
+    }
+
+    /// Factorizations so far whose inertia (not the wanted one) came from the balanced
+    /// factorization alone, without the one-pass one.
+    pub fn balanced_verdicts(&self) -> usize {
+        self.balanced_verdicts
     }
 
     /// Whether the solves of the current matrix go through the balanced factorization
@@ -115,24 +143,53 @@ impl KktSolver for BalancedLdl {
     fn new(pattern: &KktPattern) -> Result<Self, KktError> {
         let one_pass = PivotingFallback::new(pattern)?;
         let balanced = SparseLdl::balanced_sharing(one_pass.sparse_ldl());
+        let dual = pattern.dual_rows().iter().filter(|&&d| d).count();
+        let wanted = Inertia {
+            positive: pattern.dim() - dual,
+            negative: dual,
+            zero: 0,
+        };
         Ok(Self {
             one_pass,
             balanced,
             values: vec![0.0; pattern.nnz()],
             delta_w: 0.0,
             state: Balanced::Unused,
+            wanted,
             shift: vec![0.0; pattern.dim()],
             shifted: false,
             balanced_solves: 0,
             balanced_failures: 0,
+            balanced_verdicts: 0,
         })
     }
 
     /// [`PivotingFallback`]'s factorization and inertia; with δ_w > 0 the balanced
-    /// factorization of the same matrix follows at the first solve.
+    /// factorization of the same matrix follows at the first solve. With δ_w ≥ 10⁻⁴ the
+    /// balanced factorization comes first, and its inertia where that is not the wanted
+    /// one (see the [module documentation](self)).
     fn factor(&mut self, values: &[f64]) -> Result<Inertia, KktError> {
-        let inertia = self.one_pass.factor(values)?;
         self.shifted = false;
+        if self.delta_w >= BALANCED_FIRST_MIN_DELTA_W {
+            let balanced = self.balanced.factor(values)?;
+            let trusted = balanced.zero == 0 && self.balanced.replaced_pivots() == 0;
+            if trusted && balanced != self.wanted {
+                self.balanced_verdicts += 1;
+                self.state = Balanced::Ready;
+                return Ok(balanced);
+            }
+            let inertia = self.one_pass.factor(values)?;
+            self.state = if inertia.zero > 0 {
+                Balanced::Unused
+            } else if balanced.zero == 0 {
+                Balanced::Ready
+            } else {
+                self.balanced_failures += 1;
+                Balanced::Failed
+            };
+            return Ok(inertia);
+        }
+        let inertia = self.one_pass.factor(values)?;
         self.state = if self.delta_w > 0.0 && inertia.zero == 0 {
             self.values.copy_from_slice(values);
             Balanced::Pending
