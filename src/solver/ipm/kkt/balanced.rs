@@ -41,9 +41,10 @@
 //!   where it is the wanted one costs the pure-dynamics task 4 of its 500 perturbed starts,
 //!   while taking its "wrong" keeps every path (all nine tasks to the bit, and the 2,500
 //!   perturbed paper starts' outcomes and iterations) and saves the back flip 5 of its 33
-//!   factorizations (measured 2026-12-25). Below 10⁻⁴ the perturbation does not dominate the static
-//!   regularization, and the balanced inertia can be wrong where the one-pass one is not
-//!   (with the rule at every δ_w > 0 the 4,800-knot hop takes 24 iterations instead of 21).
+//!   factorizations (measured 2026-12-25). Below 10⁻⁴ the perturbation does not dominate
+//!   the static regularization, and the balanced inertia can be wrong where the one-pass
+//!   one is not (with the rule at every δ_w > 0 the 4,800-knot hop takes 24 iterations
+//!   instead of 21).
 //!
 //! Memory: both `SparseLdl` factorizations (one symbolic analysis, two numeric factors) and
 //! a copy of the matrix's values are allocated in [`KktSolver::new`]; the fallback's `BlockLdl` at the first breakdown (or at

@@ -198,8 +198,8 @@ impl Refinement {
 
     /// Solves `K v = rhs` in place: one `backsolve` with the (regularized) factorization,
     /// then refinement steps against `K` (given by `pattern` and `values`) while the
-    /// relative residual is above the tolerance and falls by more than a tenth per step. Returns the final relative residual
-    /// `‖rhs − K v‖∞ / (‖rhs‖∞ + max_abs ‖v‖∞)`.
+    /// relative residual is above the tolerance and falls by more than a tenth per step.
+    /// Returns the final relative residual `‖rhs − K v‖∞ / (‖rhs‖∞ + max_abs ‖v‖∞)`.
     pub fn solve(
         &mut self,
         pattern: &KktPattern,
