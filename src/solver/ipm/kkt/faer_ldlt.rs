@@ -21,8 +21,7 @@ use faer::sparse::{SparseColMatRef, SymbolicSparseColMat};
 use faer::{Conj, MatMut, Par, Side};
 
 use super::refine::{
-    Refinement, STATIC_DUAL_REGULARIZATION, count_pivot, regularized_refinement_tolerance, row_max,
-    static_regularization,
+    Refinement, STATIC_DUAL_REGULARIZATION, count_pivot, row_max, static_regularization,
 };
 use super::{Inertia, KktError, KktPattern, KktSolver};
 
@@ -88,11 +87,10 @@ impl std::fmt::Debug for FaerLdlt {
 }
 
 impl FaerLdlt {
-    /// Fixes the relative residual `‖rhs − K v‖∞ / (‖rhs‖∞ + max|K| ‖v‖∞)` at which iterative
-    /// refinement stops, in place of the default rule (10⁻² δ_d, the static dual
-    /// regularization: 10⁻¹² by default); `Some(0.0)` refines until the residual
-    /// stops falling by a tenth per step, `None` returns to the rule. For solves that must
-    /// be accurate to the floor of double precision on ill-conditioned matrices.
+    /// Fixes the relative residual at which iterative refinement stops, in place of the
+    /// default rule (10⁻² δ_d, the static dual regularization: 10⁻¹² by default); `None` returns to the rule. See
+    /// `Refinement::fix_tolerance` (crate-internal) for the details: `Some(0.0)` refines
+    /// as far as the residual keeps falling.
     pub fn set_refinement_tolerance(&mut self, tolerance: Option<f64>) {
         self.refinement.fix_tolerance(tolerance);
     }
@@ -266,8 +264,7 @@ impl KktSolver for FaerLdlt {
 
     fn set_dual_regularization(&mut self, delta: f64) {
         self.dual_regularization = delta;
-        self.refinement
-            .set_tolerance(regularized_refinement_tolerance(delta));
+        self.refinement.follow_regularization(delta);
     }
 
     fn solve(&mut self, rhs: &mut [f64]) -> Result<f64, KktError> {

@@ -37,7 +37,7 @@ const REFINEMENT_BELOW_REGULARIZATION: f64 = 1e-2;
 
 /// The refinement tolerance of a factorization whose dual rows carry the static
 /// regularization `delta_d` (see [`REFINEMENT_BELOW_REGULARIZATION`]).
-pub(crate) fn regularized_refinement_tolerance(delta_d: f64) -> f64 {
+fn regularized_refinement_tolerance(delta_d: f64) -> f64 {
     (REFINEMENT_BELOW_REGULARIZATION * delta_d).max(REFINEMENT_TOLERANCE)
 }
 
@@ -148,23 +148,27 @@ impl Refinement {
         }
     }
 
-    /// The same for a factorization with the default static regularization (its tolerance
-    /// [`regularized_refinement_tolerance`] of [`STATIC_DUAL_REGULARIZATION`]).
+    /// The same for a factorization with the default static regularization (see
+    /// [`follow_regularization`](Self::follow_regularization)).
     pub fn regularized(dim: usize) -> Self {
         let mut refinement = Self::new(dim);
-        refinement.set_tolerance(regularized_refinement_tolerance(STATIC_DUAL_REGULARIZATION));
+        refinement.follow_regularization(STATIC_DUAL_REGULARIZATION);
         refinement
     }
 
-    /// Sets the relative residual below which refinement stops by the solver's rule (never
-    /// below [`REFINEMENT_TOLERANCE`]); a [fixed](Self::fix_tolerance) one takes precedence.
-    pub fn set_tolerance(&mut self, tolerance: f64) {
-        self.tolerance = tolerance.max(REFINEMENT_TOLERANCE);
+    /// Refines a factorization whose dual rows carry the static regularization `delta_d`:
+    /// to a relative residual of [`REFINEMENT_BELOW_REGULARIZATION`] · δ_d (never below
+    /// [`REFINEMENT_TOLERANCE`]); a [fixed](Self::fix_tolerance) tolerance takes precedence.
+    pub fn follow_regularization(&mut self, delta_d: f64) {
+        self.tolerance = regularized_refinement_tolerance(delta_d);
     }
 
-    /// Fixes the relative residual below which refinement stops (never below
-    /// [`REFINEMENT_TOLERANCE`]: `Some(0.0)` refines until the residual stops falling), or
-    /// with `None` returns to the solver's rule.
+    /// Fixes the relative residual `‖rhs − K v‖∞ / (‖rhs‖∞ + max|K| ‖v‖∞)` at which
+    /// refinement stops, in place of the solver's rule (never below [`REFINEMENT_TOLERANCE`]:
+    /// `Some(0.0)` refines until the residual stops falling by a tenth per step), or with
+    /// `None` returns to the rule. For solves that must be accurate to the floor of double
+    /// precision on ill-conditioned matrices: there a normwise residual of 10⁻¹² can leave
+    /// an error of 10⁻⁸ relative and more.
     pub fn fix_tolerance(&mut self, tolerance: Option<f64>) {
         self.fixed_tolerance = tolerance.map(|t| t.max(REFINEMENT_TOLERANCE));
     }
@@ -305,9 +309,9 @@ impl Equilibrated {
         }
     }
 
-    /// The same for a factorization with the default static regularization (refined to
-    /// [`regularized_refinement_tolerance`] of [`STATIC_DUAL_REGULARIZATION`]; the
-    /// solvers' `set_dual_regularization` moves it with δ_d).
+    /// The same for a factorization with the default static regularization (see
+    /// [`Refinement::follow_regularization`]; the solvers' `set_dual_regularization` moves
+    /// the tolerance with δ_d).
     pub fn regularized(dim: usize, mode: Equilibration) -> Self {
         Self {
             mode,
@@ -391,10 +395,9 @@ impl Equilibrated {
         })
     }
 
-    /// Sets the relative residual below which refinement stops (see
-    /// [`regularized_refinement_tolerance`]).
-    pub fn set_refinement_tolerance(&mut self, tolerance: f64) {
-        self.refinement.set_tolerance(tolerance);
+    /// See [`Refinement::follow_regularization`].
+    pub fn follow_regularization(&mut self, delta_d: f64) {
+        self.refinement.follow_regularization(delta_d);
     }
 
     /// See [`Refinement::fix_tolerance`].

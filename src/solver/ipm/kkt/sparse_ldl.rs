@@ -17,8 +17,7 @@ use faer::sparse::SymbolicSparseColMatRef;
 use faer::sparse::linalg::amd;
 
 use super::refine::{
-    Equilibrated, Equilibration, count_pivot, regularized_refinement_tolerance, set_dual_entries,
-    static_regularization,
+    Equilibrated, Equilibration, count_pivot, set_dual_entries, static_regularization,
 };
 use super::{Inertia, KktError, KktPattern, KktSolver};
 use std::sync::Arc;
@@ -173,12 +172,11 @@ impl SparseLdl {
         }
     }
 
-    /// Fixes the relative residual `‖rhs − K v‖∞ / (‖rhs‖∞ + max|K| ‖v‖∞)` at which iterative
-    /// refinement stops, in place of the default rule (10⁻² δ_d, the static dual
-    /// regularization: 10⁻¹² by default; the balanced variant refines to the floor); `Some(0.0)` refines until the residual
-    /// stops falling by a tenth per step, `None` returns to the rule. For solves that must
-    /// be accurate to the floor of double precision on ill-conditioned matrices (a
-    /// normwise residual of 10⁻¹² can leave an error of 10⁻⁸ relative and more there).
+    /// Fixes the relative residual at which iterative refinement stops, in place of the
+    /// default rule (10⁻² δ_d, the static dual regularization: 10⁻¹² by default; the balanced
+    /// variant refines to the floor of double precision); `None` returns to the rule. See
+    /// `Refinement::fix_tolerance` (crate-internal) for the details: `Some(0.0)` refines
+    /// as far as the residual keeps falling.
     pub fn set_refinement_tolerance(&mut self, tolerance: Option<f64>) {
         self.eq.fix_refinement_tolerance(tolerance);
     }
@@ -478,8 +476,7 @@ impl KktSolver for SparseLdl {
         let dual = self.sym.pattern.dual_rows();
         set_dual_entries(&mut self.reg, self.sym.fwd.iter().map(|&i| dual[i]), delta);
         if !self.static_pivots {
-            self.eq
-                .set_refinement_tolerance(regularized_refinement_tolerance(delta));
+            self.eq.follow_regularization(delta);
         }
     }
 
