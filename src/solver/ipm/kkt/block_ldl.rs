@@ -165,9 +165,9 @@ pub struct BlockLdl {
 
 impl BlockLdl {
     /// Fixes the relative residual at which iterative refinement stops, in place of the
-    /// default rule (10⁻² δ_d, the static dual regularization: 10⁻¹² by default); `None` returns to the rule. See
-    /// `Refinement::fix_tolerance` (crate-internal) for the details: `Some(0.0)` refines
-    /// as far as the residual keeps falling.
+    /// default rule (10⁻² δ_d, the static dual regularization: 10⁻¹² by default); `None` returns to the rule. The residual
+    /// is `‖rhs − K v‖∞ / (‖rhs‖∞ + max|K| ‖v‖∞)`; `Some(0.0)` refines as long as a step
+    /// cuts it by a tenth.
     pub fn set_refinement_tolerance(&mut self, tolerance: Option<f64>) {
         self.eq.fix_refinement_tolerance(tolerance);
     }
