@@ -117,13 +117,8 @@ impl BalancedLdl {
     /// (factoring it if that is still to be done).
     fn use_balanced(&mut self) -> bool {
         if self.state == Balanced::Pending {
-            self.state = match self.balanced.factor(&self.values) {
-                Ok(inertia) if inertia.zero == 0 => Balanced::Ready,
-                _ => {
-                    self.balanced_failures += 1;
-                    Balanced::Failed
-                }
-            };
+            let factored = matches!(self.balanced.factor(&self.values), Ok(i) if i.zero == 0);
+            self.state = self.balanced_outcome(factored);
             if self.state == Balanced::Ready && self.shifted {
                 // Same dimension as the one the one-pass factorization accepted.
                 if self.balanced.set_refinement_shift(&self.shift).is_err() {
@@ -132,6 +127,17 @@ impl BalancedLdl {
             }
         }
         self.state == Balanced::Ready
+    }
+
+    /// The state after a balanced factorization of the current matrix: `Ready` where it
+    /// `factored` without a zero pivot, else `Failed` (counted).
+    fn balanced_outcome(&mut self, factored: bool) -> Balanced {
+        if factored {
+            Balanced::Ready
+        } else {
+            self.balanced_failures += 1;
+            Balanced::Failed
+        }
     }
 }
 
@@ -182,11 +188,8 @@ impl KktSolver for BalancedLdl {
             let inertia = self.one_pass.factor(values)?;
             self.state = if inertia.zero > 0 {
                 Balanced::Unused
-            } else if balanced.zero == 0 {
-                Balanced::Ready
             } else {
-                self.balanced_failures += 1;
-                Balanced::Failed
+                self.balanced_outcome(balanced.zero == 0)
             };
             return Ok(inertia);
         }
